@@ -36,6 +36,7 @@ _COMMAND_MODULES = [
     "verify",
     "first_cell",
     "import_cad",
+    "study",
 ]
 
 
