@@ -1,12 +1,17 @@
 """Bluff bodies against experiment on two mesh levels: `rovhydro validate bluff`'s bench.
 
-Per case and level: cells, C_D, the experiment, the error and the wall time; then the ratio
-of the default level's cost to the coarser one (same process). Acceptance (issue 12): cube
-and flat plate within 10 %, square bar within 15 %, the circular cylinder reported with its
-error — on the default mesh (level 2). A table PNG of C_D against experiment is written
-beside the JSON. Usage:
+Per case, level and method (steady SIMPLE, and URANS where the case sheds a periodic wake):
+cells, C_D, the experiment, the error and the wall time; then the ratio of the default
+level's cost to the coarser one (same process). Acceptance (issue 12): cube and flat plate
+within 10 %, square bar within 15 %, the circular cylinder reported with its error — on the
+default mesh (level 2) by the case's default method. Steady and transient are printed side by
+side. A figure of C_D against experiment is written beside the JSON. Usage:
 
-    python bench/bluff.py [--levels 1,2] [--cases cube,flat-plate,...] [--out bench-out/bluff]
+    python bench/bluff.py [--levels 1,2] [--cases cube,flat-plate,...] [--methods steady,transient]
+                          [--merge] [--out bench-out/bluff]
+
+``--merge`` keeps the rows of an earlier bluff.json for the (case, level, method) not run
+now (each row keeps its own wall time; say so when quoting them).
 """
 
 from __future__ import annotations
@@ -15,38 +20,73 @@ import argparse
 import json
 from pathlib import Path
 
-from rovhydro.cfd import BLUFF_CASES, run_bluff
+from rovhydro.cfd import BLUFF_CASES, BLUFF_METHODS, bluff_method, run_bluff
 
 LIMIT_PCT = {"cube": 10.0, "flat-plate": 10.0, "square-bar": 15.0, "circular-cylinder": None}
+
+
+def _key(row: dict) -> tuple:
+    return row["case"], row["mesh_level"], row.get("method", "steady")
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--levels", default="1,2")
     parser.add_argument("--cases", default=",".join(BLUFF_CASES))
+    parser.add_argument("--methods", default=",".join(BLUFF_METHODS))
     parser.add_argument("--np", type=int, default=1)
+    parser.add_argument("--merge", action="store_true", help="keep earlier rows not re-run")
     parser.add_argument("--out", default="bench-out/bluff")
     args = parser.parse_args()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     levels = [int(v) for v in args.levels.split(",")]
-    rows = []
+    methods = args.methods.split(",")
+    earlier = {}
+    if args.merge and (out / "bluff.json").is_file():
+        earlier = {_key(r): r for r in json.loads((out / "bluff.json").read_text())}
+    rows: dict[tuple, dict] = dict(earlier)
     for name in args.cases.split(","):
-        for level in levels:
-            r = run_bluff(out / f"{name}-L{level}", name, level, args.np)
-            rows.append(r.interface_dict())
-            err = "—" if r.error_pct is None else f"{r.error_pct:+6.1f} %"
-            cd = "—" if r.cd is None else f"{r.cd:.3f}"
+        mine = [m for m in methods if m == "steady" or BLUFF_CASES[name].strouhal > 0]
+        for method in mine:
+            for level in levels:
+                r = run_bluff(out / f"{name}-L{level}-{method}", name, level, args.np, None, method)
+                rows[_key(r.interface_dict())] = r.interface_dict()
+                (out / "bluff.json").write_text(
+                    json.dumps(list(rows.values()), indent=2), encoding="utf-8"
+                )
+    _print(rows, earlier)
+    _figure(list(rows.values()), out / "bluff.png")
+    print(f"wrote {out / 'bluff.json'} and {out / 'bluff.png'}")
+
+
+def _print(rows: dict[tuple, dict], earlier: dict) -> None:
+    for key in sorted(rows):
+        r = rows[key]
+        err = "—" if r["error_pct"] is None else f"{r['error_pct']:+6.1f} %"
+        cd = "—" if r["cd"] is None else f"{r['cd']:.3f}"
+        kept = "  (earlier run, kept)" if earlier.get(key) is r else ""
+        print(
+            f"{r['case']:18s} level {r['mesh_level']} {r.get('method', 'steady'):9s}: "
+            f"{r['cells'] or 0:7d} cells  C_D {cd} (exp {r['cd_experiment']})  error {err}  "
+            f"{r['wall_s']:6.0f} s  {r['status']}{kept}"
+        )
+    print("\nsteady against transient (URANS) on each level:")
+    for (case, level, method), r in sorted(rows.items()):
+        other = rows.get((case, level, "steady"))
+        if method == "transient" and other is not None and r["cd"] and other["cd"]:
             print(
-                f"{name:18s} level {level}: {r.cells or 0:7d} cells  C_D {cd} (exp "
-                f"{r.cd_experiment})  error {err}  {r.wall_s:6.0f} s  {r.status}",
-                flush=True,
+                f"  {case:18s} level {level}: steady C_D {other['cd']:.3f} "
+                f"({other['error_pct']:+.1f} %), transient {r['cd']:.3f} ({r['error_pct']:+.1f} %)"
             )
-            (out / "bluff.json").write_text(json.dumps(rows, indent=2), encoding="utf-8")
-    print("\nacceptance on the default (finest) level:")
-    for name in args.cases.split(","):
-        mine = [r for r in rows if r["case"] == name]
-        fine, coarse = mine[-1], mine[0]
+    print("\nacceptance on the default level (2) by each case's default method:")
+    for name in BLUFF_CASES:
+        method = bluff_method(name)
+        levels = sorted(k[1] for k in rows if k[0] == name and k[2] == method)
+        if not levels:
+            continue
+        fine = rows[(name, levels[-1], method)]
+        coarse = rows[(name, levels[0], method)]
         limit = LIMIT_PCT[name]
         err = fine["error_pct"]
         verdict = (
@@ -56,11 +96,10 @@ def main() -> None:
         )
         ratio = fine["wall_s"] / coarse["wall_s"] if coarse["wall_s"] else float("nan")
         print(
-            f"  {name:18s} error {err if err is None else round(err, 1)} % (limit "
-            f"{limit} %): {verdict}; cost ratio level {levels[-1]}/{levels[0]} = {ratio:.2f}"
+            f"  {name:18s} {method:9s} level {levels[-1]}: error "
+            f"{'—' if err is None else f'{err:+.1f}'} % (limit {limit} %): {verdict}; "
+            f"cost ratio level {levels[-1]}/{levels[0]} = {ratio:.2f}"
         )
-    _figure(rows, out / "bluff.png")
-    print(f"wrote {out / 'bluff.json'} and {out / 'bluff.png'}")
 
 
 def _figure(rows: list[dict], path: Path) -> None:
@@ -69,24 +108,33 @@ def _figure(rows: list[dict], path: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    names = list(dict.fromkeys(r["case"] for r in rows))
-    fig, ax = plt.subplots(figsize=(7, 4))
+    names = list(BLUFF_CASES)
+    styles = {"steady": "o", "transient": "s"}
+    fig, ax = plt.subplots(figsize=(7.5, 4))
+    seen: set[str] = set()
     for k, name in enumerate(names):
         mine = [r for r in rows if r["case"] == name]
-        ax.plot([k - 0.3, k + 0.3], [mine[0]["cd_experiment"]] * 2, "k-", lw=2)
-        for j, r in enumerate(mine):
-            if r["cd"] is not None:
-                ax.plot(
-                    k - 0.1 + 0.2 * j,
-                    r["cd"],
-                    "o",
-                    label=f"level {r['mesh_level']}" if k == 0 else None,
-                    color=f"C{j}",
-                )
+        if not mine:
+            continue
+        ax.plot([k - 0.35, k + 0.35], [mine[0]["cd_experiment"]] * 2, "k-", lw=2)
+        for r in mine:
+            if r["cd"] is None:
+                continue
+            method = r.get("method", "steady")
+            label = f"{method}, level {r['mesh_level']}"
+            offset = (-0.2 if method == "steady" else 0.1) + 0.1 * (r["mesh_level"] - 1)
+            ax.plot(
+                k + offset,
+                r["cd"],
+                styles[method],
+                color=f"C{r['mesh_level']}",
+                label=None if label in seen else label,
+            )
+            seen.add(label)
     ax.set_xticks(range(len(names)), names)
     ax.set_ylabel("C_D")
-    ax.set_title("steady RANS (SST k-ω) against experiment (black)")
-    ax.legend()
+    ax.set_title("SST k-ω, steady and URANS, against experiment (black)")
+    ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)

@@ -60,3 +60,33 @@ def test_validate_bluff_rejects_an_unknown_case(tmp_path):
     assert result.exit_code != 0
     assert "--case 'sphere'" in result.output and "cube" in result.output
     assert "Traceback" not in result.output
+
+
+def test_each_case_has_a_method_and_transient_needs_a_shedding_frequency():
+    from rovhydro.cfd import BLUFF_METHODS, bluff_method
+
+    assert BLUFF_METHODS == ("steady", "transient")
+    assert bluff_method("square-bar") == "transient"  # measured closer to Lyn et al. 1995
+    assert bluff_method("cube") == "steady"
+    assert bluff_method("square-bar", "steady") == "steady"
+    with pytest.raises(ValueError, match="--method transient: cube"):
+        bluff_method("cube", "transient")
+    with pytest.raises(ValueError, match="--method 'les'"):
+        bluff_method("square-bar", "les")
+
+
+def test_validate_bluff_square_bar_sheds_vortices_in_urans(tmp_path, openfoam):
+    """URANS of the square bar on mesh level 0: the wake sheds (the lift oscillates, which a
+    steady wake cannot) and the time-mean C_D is within 15 % of Lyn et al. 1995's 2.1."""
+    out = tmp_path / "bar.json"
+    result = CliRunner().invoke(
+        app,
+        ["validate", "bluff", "--case", "square-bar", "--mesh", "0", "--json", str(out)],
+    )
+    assert result.exit_code == 0, result.output
+    data = json.loads(out.read_text())
+    assert INTERFACE_KEYS <= set(data)
+    assert data["method"] == "transient"
+    assert data["cl_std"] > 0.3  # a shedding wake; a steady symmetric one gives ~0
+    assert data["cd"] == pytest.approx(2.1, rel=0.15)
+    assert data["averaged_s"] == pytest.approx(6 * 0.1 / (0.132 * 0.214), rel=0.02)

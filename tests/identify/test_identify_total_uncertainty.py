@@ -129,3 +129,27 @@ def test_model_file_keeps_the_numerics_only_where_they_exist():
     )
     plain = CoefficientRecord.of(fit.coefficients[0]).model_dump(mode="json")
     assert "ci95_total" not in plain and "uncertainty" not in plain
+
+
+def test_model_form_error_is_a_further_part_by_hand():
+    """A model-form error of 10 % (E/D of two validation cases: ±10 %, RMS 10 %) enters like
+    the grid part: fully correlated within a direction, ½ weight of each direction in a."""
+    from rovhydro.identify import ModelFormError
+
+    table = _table()
+    fit = fit_asymmetric(table, "v")
+    model = ModelFormError("test", 2, {"a": 0.1, "b": -0.1}, "by hand")
+    assert model.relative == pytest.approx(0.1)
+    coefficients = CoefficientSet.of(fit.coefficients)
+    out, directional = total_uncertainty(coefficients, [fit], table, {}, None, model)
+    u = out["Yv|v|"].uncertainty
+    assert {"regression", "grid", "iterative"} <= set(u)
+    assert u["model"] == pytest.approx(0.5 * 0.1 * math.hypot(F_PLUS, F_MINUS))
+    total = math.hypot(u["iterative"], u["model"])
+    a = out["Yv|v|"].value
+    assert out["Yv|v|"].ci95_total == pytest.approx((a - total, a + total))
+    half = math.hypot(2 * STD_PLUS, 0.1 * 800)
+    assert directional["+y"]["ci95_total"] == pytest.approx([F_PLUS - half, F_PLUS + half])
+    # without one, no "model" key: the numerics only
+    plain, _ = total_uncertainty(coefficients, [fit], table, {}, None)
+    assert "model" not in plain["Yv|v|"].uncertainty

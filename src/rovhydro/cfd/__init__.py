@@ -19,10 +19,12 @@ from ._bluff import (
     BLUFF_CASES,
     BluffCase,
     BluffResult,
+    bluff_method,
     reynolds_speed_m_s,
     run_bluff,
     write_bluff_case,
 )
+from ._bluff import METHODS as BLUFF_METHODS
 from ._case import (
     CASE_RECORD,
     surface_levels,
@@ -85,6 +87,8 @@ __all__ = [
     "BLUFF_CASES",
     "BluffCase",
     "BluffResult",
+    "BLUFF_METHODS",
+    "bluff_method",
     "reynolds_speed_m_s",
     "run_bluff",
     "write_bluff_case",

@@ -11,12 +11,23 @@ Four cases at Reynolds numbers of an ROV's members (Re = U·D/ν, D the size acr
 
 The 3-D bodies sit in a box of 5 D upstream, 10 D downstream, 10 D wide and high (blockage
 1 %); the 2-D bars span a slab two background cells thick between symmetry planes in a box
-10 D / 20 D / 20 D (blockage 5 %). Steady SIMPLE with SST k-ω and wall functions, as the ROV
-runs. Steady RANS cannot shed vortices: for the 2-D bars it converges to a symmetric,
-steady wake, whose drag is not the time-mean drag of the shedding flow (lower for the square
-bar); the circular cylinder, fully turbulent in RANS from the stagnation point, separates
-late, as past the drag crisis, so its C_D is far below the subcritical experiment. Both are
-reported with their error, not corrected.
+10 D / 20 D / 20 D (blockage 5 %). SST k-ω with wall functions, as the ROV runs, by one of
+two methods (:data:`METHODS`):
+
+- ``steady``: SIMPLE to a settled force. Steady RANS cannot shed vortices: for the 2-D bars
+  it converges to a symmetric, steady wake whose drag is not the time-mean drag of the
+  shedding flow (square bar −26 % on mesh level 2, measured, docs/vv-and-empirical.md);
+- ``transient``: URANS (pimpleFoam, Δt = T/:data:`STEPS_PER_PERIOD` with T = D/(St·U) the
+  experiment's shedding period), a fixed :data:`PERIODS` periods from a 0.6° skewed
+  start that breaks the wake's symmetry; C_D is the mean over the last
+  :data:`AVERAGE_PERIODS` periods, after the shedding has grown (about 6 periods). The run is
+  ``converged`` when the mean over the last half of that window is within
+  :data:`PERIODIC_TOLERANCE` of the first half's (statistically stationary shedding).
+
+Each case has its default method (:attr:`BluffCase.method`), the one that measured closer to
+its experiment; the circular cylinder, fully turbulent in RANS from the stagnation point,
+separates late, as past the drag crisis, so its C_D stays below the subcritical experiment
+with either method. Both are reported with their error, not corrected.
 """
 
 from __future__ import annotations
@@ -40,8 +51,11 @@ DOMAIN_3D = Domain(5.0, 10.0, 10.0, 10.0, "bluff-3d")
 DOMAIN_2D = Domain(10.0, 20.0, 20.0, 20.0, "bluff-2d")
 PLATE_THICKNESS_D = 0.05
 DEFAULT_MESH_LEVEL = 2
+METHODS = ("steady", "transient")
 STEPS_PER_PERIOD = 100  # URANS: Δt = T_shedding / 100
-PERIODS = 10  # run length in shedding periods; the mean is over the last half
+PERIODS = 14  # URANS run length in shedding periods (the shedding grows over the first ~6)
+AVERAGE_PERIODS = 6  # URANS: C_D is the mean over the last 6 periods
+PERIODIC_TOLERANCE = 0.02  # URANS: halves of the averaging window agree within 2 %
 CROSS_FLOW = 0.01  # v/u of the 2-D runs: a 0.6° skew that lets the wake break symmetry
 BLUFF_MEMBER_CELLS = 2.0  # the plate's 5 mm edge is at least 2 surface cells thick
 
@@ -57,8 +71,8 @@ class BluffCase:
     reynolds: float
     cd_experiment: float
     experiment_source: str
-    unsteady: bool = False  # pimpleFoam through the vortex shedding (URANS), time-mean C_D
-    strouhal: float = 0.0  # of the experiment: sets Δt and the run length
+    method: str = "steady"  # the default of `validate bluff` (METHODS): the one measured closer
+    strouhal: float = 0.0  # of the experiment: sets the URANS Δt and run length
 
 
 BLUFF_CASES: dict[str, BluffCase] = {
@@ -80,6 +94,7 @@ BLUFF_CASES: dict[str, BluffCase] = {
         2.1,
         "Lyn, Einav, Rodi & Park 1995, J. Fluid Mech. 304:285-319: square cylinder, "
         "Re = 21 400, time-mean C_D = 2.1",
+        method="transient",
         strouhal=0.132,
     ),
     "circular-cylinder": BluffCase(
@@ -122,6 +137,9 @@ class BluffResult:
     cd_std: float | None
     iterations: int
     message: str
+    method: str = "steady"  # METHODS
+    averaged_s: float | None = None  # URANS: the averaging window [s] (None: steady)
+    cl_std: float | None = None  # 2-D bars: std of the lift coefficient (shedding: ~1)
 
     def interface_dict(self) -> dict:
         return asdict(self)
@@ -131,6 +149,27 @@ def _bluff_case(name: str) -> BluffCase:
     if name not in BLUFF_CASES:
         raise ValueError(f"--case {name!r}: use one of {', '.join(BLUFF_CASES)}")
     return BLUFF_CASES[name]
+
+
+def bluff_method(name: str, method: str | None = None) -> str:
+    """The method of a run: ``method`` if given, else the case's default (``steady`` or
+    ``transient``; a transient run needs the experiment's Strouhal number)."""
+    case = _bluff_case(name)
+    chosen = case.method if method is None else method
+    if chosen not in METHODS:
+        raise ValueError(f"--method {method!r}: use one of {', '.join(METHODS)}")
+    if chosen == "transient" and case.strouhal <= 0:
+        raise ValueError(
+            f"--method transient: {name} sheds no periodic wake of a known Strouhal number "
+            "(a 3-D body); use --method steady"
+        )
+    return chosen
+
+
+def shedding_period_s(name: str) -> float:
+    """T = D / (St·U) of a case's experiment [s]."""
+    case = _bluff_case(name)
+    return BLUFF_SIZE_M / (case.strouhal * reynolds_speed_m_s(name))
 
 
 def _solid(case: BluffCase, span_m: float | None):
@@ -151,8 +190,11 @@ def _solid(case: BluffCase, span_m: float | None):
     return build_surface([comp], segments=96)
 
 
-def write_bluff_case(case_dir: str | Path, name: str, mesh_level: int | str) -> tuple[dict, float]:
-    """Write the case of a bluff body; return (case record, reference area [m²])."""
+def write_bluff_case(
+    case_dir: str | Path, name: str, mesh_level: int | str, method: str | None = None
+) -> tuple[dict, float]:
+    """Write the case of a bluff body by ``method`` (default: the case's); return (case
+    record, reference area [m²])."""
     from rovhydro.geometry import stl_ascii
 
     from ._case import _write_solid, background_cell_m, write_body_case
@@ -167,13 +209,13 @@ def write_bluff_case(case_dir: str | Path, name: str, mesh_level: int | str) -> 
         stopping=StoppingRule(0.01, 50, 600),
     )
     time_step = None
-    if case.unsteady:
-        # a fixed number of steps (no stopping rule: a symmetric wake before the shedding
-        # starts would look converged); the mean over the last PERIODS / 2 periods
-        period = d / (case.strouhal * speed)
-        time_step = period / STEPS_PER_PERIOD
+    if bluff_method(name, method) == "transient":
+        # a fixed number of steps (no stopping rule on the forces: the symmetric wake before
+        # the shedding starts would look settled); the mean over the last AVERAGE_PERIODS
+        time_step = shedding_period_s(name) / STEPS_PER_PERIOD
         n = STEPS_PER_PERIOD * PERIODS
-        options |= dict(solver="pimpleFoam", stopping=StoppingRule(1e-9, n // 2, n))
+        window = STEPS_PER_PERIOD * AVERAGE_PERIODS
+        options |= dict(solver="pimpleFoam", stopping=StoppingRule(1e-9, window, n))
     if case.two_d:
         u = speed / np.hypot(1.0, CROSS_FLOW)
         spec = RunSpec((u, CROSS_FLOW * u, 0.0), BLUFF_FLUID, **options)
@@ -214,21 +256,32 @@ def run_bluff(
     mesh_level: int | str = DEFAULT_MESH_LEVEL,
     n_procs: int = 1,
     timeout_s: float | None = None,
+    method: str | None = None,
 ) -> BluffResult:
-    """Mesh and run one bluff body; C_D = drag / (½ ρ U² A) against the experiment (the drag:
-    the force along the freestream; its mean over the final window)."""
+    """Mesh and run one bluff body by ``method`` (``steady`` or ``transient``; default: the
+    case's); C_D = drag / (½ ρ U² A) against the experiment (the drag: the force along the
+    freestream; its mean over the final window: the last iterations of a steady run, the
+    last :data:`AVERAGE_PERIODS` shedding periods of a transient one)."""
     case = _bluff_case(name)
+    chosen = bluff_method(name, method)
     start = time.monotonic()
-    record, area = write_bluff_case(work_dir, name, mesh_level)
+    record, area = write_bluff_case(work_dir, name, mesh_level, chosen)
     result = run_case(Path(work_dir) / "case", n_procs=n_procs, timeout_s=timeout_s)
     speed = float(record["spec"]["speed"])
     q = 0.5 * BLUFF_FLUID.rho * speed**2 * area
     cd = cd_std = err = None
+    along = np.asarray(record["spec"]["freestream"]) / speed
     if result.status.has_forces and result.statistics is not None:
-        along = np.asarray(record["spec"]["freestream"]) / speed
         cd = float(np.dot(result.statistics.mean[:3], along) / q)
         cd_std = float(np.sqrt(np.dot(result.statistics.std[:3] ** 2, along**2)) / q)
         err = 100.0 * (cd - case.cd_experiment) / case.cd_experiment
+    cl_std = None
+    if case.two_d and result.status.has_forces and result.statistics is not None:
+        cross = np.array([-along[1], along[0], 0.0]) / np.hypot(along[0], along[1])
+        cl_std = float(np.sqrt(np.dot(result.statistics.std[:3] ** 2, cross**2)) / q)
+    status, message, averaged = result.status.value, result.message, None
+    if chosen == "transient" and result.status.has_forces and result.history is not None:
+        status, message, averaged = _stationary_shedding(result.history, along, status, message)
     return BluffResult(
         case=name,
         reynolds=case.reynolds,
@@ -238,11 +291,38 @@ def run_bluff(
         error_pct=err,
         cells=result.cells,
         wall_s=time.monotonic() - start,
-        status=result.status.value,
+        status=status,
         mesh_level=int(record["spec"]["mesh_level"]),
         cd_std=cd_std,
         iterations=result.iterations,
-        message=result.message,
+        message=message,
+        method=chosen,
+        averaged_s=averaged,
+        cl_std=cl_std,
+    )
+
+
+def _stationary_shedding(history, along: np.ndarray, status: str, message: str):
+    """A fixed-length URANS run is ``converged`` when its drag is statistically stationary:
+    the means of the two halves of the averaging window agree within PERIODIC_TOLERANCE
+    (each half a whole number of periods); else ``not-converged``. Runs that did not reach
+    the full length keep the runner's status."""
+    n = STEPS_PER_PERIOD * PERIODS
+    window = STEPS_PER_PERIOD * AVERAGE_PERIODS
+    if len(history) < n:
+        return status, message, None
+    drag = history.total[-window:, :3] @ along
+    half = window // 2
+    first, last = float(np.mean(drag[:half])), float(np.mean(drag[half:]))
+    change = abs(last - first) / max(abs(last), 1e-12)
+    t = np.asarray(history.iteration, dtype=float)
+    averaged = float(t[-1] - t[-window - 1]) if len(t) > window else None
+    stationary = change < PERIODIC_TOLERANCE
+    return (
+        "converged" if stationary else "not-converged",
+        f"URANS {PERIODS} shedding periods; mean drag over the last {AVERAGE_PERIODS}: "
+        f"halves differ by {change:.1%} (limit {PERIODIC_TOLERANCE:.0%})",
+        averaged,
     )
 
 

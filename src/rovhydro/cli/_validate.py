@@ -148,25 +148,32 @@ def bluff(
     np_: int = typer.Option(1, "--np", help="MPI ranks (1: serial)"),
     work_dir: Path | None = typer.Option(None, help="case folder (default: beside --json)"),
     timeout_s: float | None = typer.Option(None, help="wall-clock limit [s]"),
+    method: str | None = typer.Option(
+        None,
+        "--method",
+        help="steady (SIMPLE) or transient (URANS through the shedding); default: the "
+        "case's (transient for the square bar, steady otherwise)",
+    ),
 ) -> None:
     """Drag of a bluff body (an open frame's parts) against the published experiment."""
-    from rovhydro.cfd import BLUFF_CASES, mesh_level, reynolds_speed_m_s, run_bluff
+    from rovhydro.cfd import BLUFF_CASES, bluff_method, mesh_level, reynolds_speed_m_s, run_bluff
 
     if case not in BLUFF_CASES:
         raise ValueError(f"--case {case!r}: use one of {', '.join(BLUFF_CASES)}")
+    chosen = bluff_method(case, method)
     level = mesh_level(mesh)
     folder = work_dir or json_out.parent / f"{json_out.stem}-{case}"
     spec = BLUFF_CASES[case]
     console.print(
         f"{case}: Re = {spec.reynolds:.3g} (U = {reynolds_speed_m_s(case):.3f} m/s, D = 0.1 m, "
-        f"fresh water 20 °C), mesh level {level}, {np_} rank(s)"
+        f"fresh water 20 °C), mesh level {level}, {chosen}, {np_} rank(s)"
     )
-    result = run_bluff(folder, case, level, np_, timeout_s)
+    result = run_bluff(folder, case, level, np_, timeout_s, chosen)
     json_out.parent.mkdir(parents=True, exist_ok=True)
     write_json(json_out, result.interface_dict())
     console.print(
         f"{case}: C_D = {_fmt(result.cd, 3)} ± {_fmt(result.cd_std, 3)} against "
-        f"{result.cd_experiment} ({result.experiment_source}); error "
+        f"{result.cd_experiment} ({result.experiment_source}), {result.method}; error "
         f"{_fmt(result.error_pct, 1)} %, {result.cells or '—'} cells, {result.wall_s:.0f} s, "
         f"{result.status}",
         markup=False,

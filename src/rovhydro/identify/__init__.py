@@ -70,7 +70,9 @@ from ._policy import (
 )
 from ._prime import PrimeCoefficients, from_prime, prime_scale, to_prime
 from ._uncertainty import (
+    MODEL_FORM_ERRORS,
     GridEstimate,
+    ModelFormError,
     directional_from_table,
     grid_estimate,
     rescaling_residual,
@@ -78,7 +80,9 @@ from ._uncertainty import (
 )
 
 __all__ = [
+    "MODEL_FORM_ERRORS",
     "GridEstimate",
+    "ModelFormError",
     "directional_from_table",
     "grid_estimate",
     "rescaling_residual",

@@ -12,7 +12,12 @@ A coefficient fitted to CFD forces inherits four 95 % half-widths [unit of the c
   oscillation, independent between runs);
 - ``rescaling``: with one speed per direction, F = C·x|x| extrapolates in speed; the relative
   misfit of a second-speed check (F₂/U₂² against F₁/U₁²) is applied to every single-speed
-  direction (fully correlated within a direction).
+  direction (fully correlated within a direction);
+- ``model`` (when a :class:`ModelFormError` is given): the CFD method's model-form error
+  measured on independent experiments, the bluff validation set of ``rovhydro validate
+  bluff`` (ASME V&V 20-2009 §7: the comparison error E = S − D of the validation points;
+  ITTC 7.5-03-01-01 §2.3), as a fraction of the force, fully correlated within a direction
+  like ``grid``. Its numbers and provenance live in :data:`MODEL_FORM_ERRORS`.
 
 Each force-level part propagates linearly through the fit: the coefficients are
 θ = A⁺F (A the fit's design matrix), so a perturbation δF of the rows moves θ by A⁺δF.
@@ -35,6 +40,43 @@ from ._leastsq import FitResult
 GRID_RATIO = math.sqrt(2.0)
 ITERATIVE_SIGMAS = 2.0
 _AXIS = {"X": 0, "Y": 1, "Z": 2, "K": 3, "M": 4, "N": 5}
+
+
+@dataclass(frozen=True)
+class ModelFormError:
+    """The model-form error of a CFD method, measured on the bluff validation set.
+
+    ``errors``: the comparison error E/D = (S − D)/D [-] of each validation case on
+    ``mesh_level`` (D the experiment of ``rovhydro validate bluff``). The 95 % half-width
+    :attr:`relative` is their root mean square: the spread of the method's error over the
+    parts an open frame is made of, taken as the error to expect on a vehicle built of them
+    (ASME V&V 20-2009 §7, the validation comparison error carried to the application; not a
+    statistic of many samples: four cases).
+    """
+
+    method: str  # the solver, turbulence model and wall treatment it was measured with
+    mesh_level: int
+    errors: Mapping[str, float]  # case → E/D [-]
+    source: str  # where the numbers come from (bench output, commit)
+
+    @property
+    def relative(self) -> float:
+        """RMS of E/D over the cases [-]."""
+        values = np.array(list(self.errors.values()), dtype=float)
+        return float(np.sqrt(np.mean(values**2)))
+
+    def as_dict(self) -> dict:
+        return {
+            "method": self.method,
+            "mesh_level": self.mesh_level,
+            "errors": dict(self.errors),
+            "relative": self.relative,
+            "source": self.source,
+        }
+
+
+#: measured model-form errors (one home), by the method of the vehicle runs
+MODEL_FORM_ERRORS: dict[str, ModelFormError] = {}
 
 
 @dataclass(frozen=True)
@@ -94,10 +136,16 @@ class _Rows:
     grid_missing: dict[str, str]
 
 
-def _parts(sens: np.ndarray, rows: _Rows, rescaling: float | None, u_reg: float) -> dict:
+def _parts(
+    sens: np.ndarray,
+    rows: _Rows,
+    rescaling: float | None,
+    u_reg: float,
+    model: ModelFormError | None = None,
+) -> dict:
     """Half-widths of a linear combination sens·F of the rows' forces (module docstring)."""
     u_iter = float(np.sqrt(np.sum((sens * rows.iterative) ** 2)))
-    u_grid2 = u_resc2 = 0.0
+    u_grid2 = u_resc2 = u_model2 = 0.0
     for d in sorted(set(rows.dirs)):
         mask = np.array([x == d for x in rows.dirs])
         scale = np.abs(rows.forces[mask])
@@ -105,18 +153,22 @@ def _parts(sens: np.ndarray, rows: _Rows, rescaling: float | None, u_reg: float)
             u_grid2 += float(np.sum(sens[mask] * rows.grid_rel[d] * scale)) ** 2
         if rescaling is not None and rows.single_speed[d]:
             u_resc2 += float(np.sum(sens[mask] * rescaling * scale)) ** 2
+        if model is not None:
+            u_model2 += float(np.sum(sens[mask] * model.relative * scale)) ** 2
     parts: dict = {
         "regression": u_reg,
         "grid": None if rows.grid_missing else math.sqrt(u_grid2),
         "iterative": u_iter,
         "rescaling": math.sqrt(u_resc2),
     }
+    if model is not None:
+        parts["model"] = math.sqrt(u_model2)
     if rows.grid_missing:
         parts["grid_convergence"] = ", ".join(
             f"{d}: {why}" for d, why in sorted(rows.grid_missing.items())
         )
         parts["grid_partial"] = math.sqrt(u_grid2)  # the directions that have a number
-    parts["total"] = math.sqrt(u_reg**2 + u_iter**2 + u_grid2 + u_resc2)
+    parts["total"] = math.sqrt(u_reg**2 + u_iter**2 + u_grid2 + u_resc2 + u_model2)
     return parts
 
 
@@ -126,11 +178,14 @@ def total_uncertainty(
     table: ForceTable,
     grid: Mapping[str, GridEstimate],
     rescaling: float | None,
+    model: ModelFormError | None = None,
 ) -> tuple[CoefficientSet, dict[str, dict]]:
     """``coefficients`` with ``ci95_total`` and ``uncertainty`` on every coefficient of an axis
     fit to CFD rows, and per run direction the directional coefficient k = F/(x|x|) with its
     own ``ci95_total`` (``+x``: Xu|u| + Xuu, ``-x``: Xu|u| − Xuu; from the same rows, so the
-    parts are propagated, not the two intervals added). Other coefficients are unchanged."""
+    parts are propagated, not the two intervals added). Other coefficients are unchanged.
+    ``model``: the CFD method's model-form error (:data:`MODEL_FORM_ERRORS`), a further part
+    ``uncertainty["model"]``; None: numerics only."""
     out = CoefficientSet.of(coefficients)
     directional: dict[str, dict] = {}
     sources = np.atleast_1d(table.source)
@@ -169,7 +224,7 @@ def total_uncertainty(
                 continue
             c = out[name]
             u_reg = 0.0 if c.ci95 is None else 0.5 * abs(c.ci95[1] - c.ci95[0])
-            parts = _parts(pinv[k], rows, rescaling, u_reg)
+            parts = _parts(pinv[k], rows, rescaling, u_reg, model)
             total = parts.pop("total")
             out.add(replace(c, ci95_total=(c.value - total, c.value + total), uncertainty=parts))
         # directional coefficients k_d: x|x| and x² terms at the direction's sign
@@ -191,7 +246,7 @@ def total_uncertainty(
                 if math.isfinite(var) and fit.dof > 0
                 else 0.0
             )
-            parts = _parts(w @ pinv, rows, rescaling, u_reg)
+            parts = _parts(w @ pinv, rows, rescaling, u_reg, model)
             total = parts.pop("total")
             directional[d] = {
                 "component": fit.component,
