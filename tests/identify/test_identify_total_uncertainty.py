@@ -153,3 +153,54 @@ def test_model_form_error_is_a_further_part_by_hand():
     # without one, no "model" key: the numerics only
     plain, _ = total_uncertainty(coefficients, [fit], table, {}, None)
     assert "model" not in plain["Yv|v|"].uncertainty
+
+
+def test_the_stored_model_form_error_is_the_bluff_bench_measurement():
+    """MODEL_FORM_ERRORS['steady'] holds E/D of the steady rows on mesh level 2 of the bluff
+    bench's output (its provenance), and its half-width is their RMS."""
+    import json
+    from pathlib import Path
+
+    from rovhydro.identify import MODEL_FORM_ERRORS
+
+    bench = Path(__file__).resolve().parents[2] / "bench-out" / "bluff" / "bluff.json"
+    rows = json.loads(bench.read_text())
+    model = MODEL_FORM_ERRORS["steady"]
+    measured = {
+        r["case"]: r["error_pct"] / 100
+        for r in rows
+        if r.get("method", "steady") == "steady" and r["mesh_level"] == model.mesh_level
+    }
+    assert (
+        set(model.errors)
+        == set(measured)
+        == {
+            "cube",
+            "square-bar",
+            "circular-cylinder",
+            "flat-plate",
+        }
+    )
+    for case, e in model.errors.items():
+        assert e == pytest.approx(measured[case], abs=1e-4)
+    values = np.array(list(measured.values()))
+    assert model.relative == pytest.approx(math.sqrt(np.mean(values**2)), rel=1e-3)
+
+
+def test_characterize_carries_the_model_form_error(tmp_path):
+    import json
+
+    from rovhydro.characterize._identification import numerical_uncertainty
+    from rovhydro.identify import MODEL_FORM_ERRORS
+
+    table = _table()
+    fit = fit_asymmetric(table, "v")
+    numerics = tmp_path / "numerics.json"
+    numerics.write_text(json.dumps({"grid": {}, "rescaling": None}))
+    out, record = numerical_uncertainty(CoefficientSet.of(fit.coefficients), [fit], table, numerics)
+    rel = MODEL_FORM_ERRORS["steady"].relative
+    assert out["Yv|v|"].uncertainty["model"] == pytest.approx(
+        0.5 * rel * math.hypot(F_PLUS, F_MINUS)
+    )
+    assert record["model_form"]["relative"] == pytest.approx(rel)
+    assert "bench-out/bluff" in record["model_form"]["source"]

@@ -55,8 +55,10 @@ def numerical_uncertainty(
     coefficients: CoefficientSet, fits: list[FitResult], table: ForceTable, numerics_json: Path
 ) -> tuple[CoefficientSet, dict]:
     """``rovhydro.identify.total_uncertainty`` with the grid studies and the second-speed
-    check of ``numerics.json`` → (coefficients with ci95_total, per-direction record)."""
-    from rovhydro.identify import GridEstimate, total_uncertainty
+    check of ``numerics.json`` and the steady method's model-form error measured on the bluff
+    validation set (``MODEL_FORM_ERRORS["steady"]``: the campaign's runs are steady SST k-ω)
+    → (coefficients with ci95_total, per-direction record)."""
+    from rovhydro.identify import MODEL_FORM_ERRORS, GridEstimate, total_uncertainty
 
     data = json.loads(numerics_json.read_text(encoding="utf-8"))
     grid = {
@@ -70,10 +72,15 @@ def numerical_uncertainty(
         for d, g in data.get("grid", {}).items()
     }
     rescaling = None if data.get("rescaling") is None else float(data["rescaling"]["residual"])
-    out, directional = total_uncertainty(coefficients, fits, table, grid, rescaling)
+    model = MODEL_FORM_ERRORS["steady"]
+    out, directional = total_uncertainty(coefficients, fits, table, grid, rescaling, model)
     for d, entry in directional.items():
         entry["grid_study"] = data.get("grid", {}).get(d)
-    return out, {"directions": directional, "rescaling": data.get("rescaling")}
+    return out, {
+        "directions": directional,
+        "rescaling": data.get("rescaling"),
+        "model_form": model.as_dict(),
+    }
 
 
 def write_coefficients(

@@ -75,8 +75,22 @@ class ModelFormError:
         }
 
 
-#: measured model-form errors (one home), by the method of the vehicle runs
-MODEL_FORM_ERRORS: dict[str, ModelFormError] = {}
+#: measured model-form errors (one home), by the CFD method of the vehicle runs: E/D of
+#: ``python bench/bluff.py --levels 1,2`` on mesh level 2 (bench-out/bluff/bluff.json)
+MODEL_FORM_ERRORS: dict[str, ModelFormError] = {
+    # the campaign's straight and oblique runs: simpleFoam, SST k-ω, wall functions
+    "steady": ModelFormError(
+        "simpleFoam, SST k-ω, wall functions (rovhydro.cfd.RunSpec defaults)",
+        2,
+        {
+            "cube": -0.0959,
+            "square-bar": -0.2566,
+            "circular-cylinder": -0.5642,
+            "flat-plate": 0.0727,
+        },
+        "rovhydro validate bluff, bench/bluff.py, bench-out/bluff/bluff.json (steady rows)",
+    ),
+}
 
 
 @dataclass(frozen=True)
