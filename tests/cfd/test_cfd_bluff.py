@@ -90,3 +90,32 @@ def test_validate_bluff_square_bar_sheds_vortices_in_urans(tmp_path, openfoam):
     assert data["cl_std"] > 0.3  # a shedding wake; a steady symmetric one gives ~0
     assert data["cd"] == pytest.approx(2.1, rel=0.15)
     assert data["averaged_s"] == pytest.approx(6 * 0.1 / (0.132 * 0.214), rel=0.02)
+
+
+def test_urans_window_is_stationary_only_when_its_halves_agree():
+    """A drag of 2.0 with a shedding oscillation over whole periods is stationary; the same
+    signal still growing by 10 % over the window is not (the stationarity rule of URANS runs)."""
+    import numpy as np
+
+    from rovhydro.cfd import ForceHistory
+    from rovhydro.cfd._bluff import PERIODS, STEPS_PER_PERIOD, _stationary_shedding
+
+    n = STEPS_PER_PERIOD * PERIODS
+    t = np.arange(1, n + 1) * 0.01
+    phase = 2 * np.pi * np.arange(n) / STEPS_PER_PERIOD
+
+    def history(drag):
+        forces = np.zeros((n, 6))
+        forces[:, 0] = -drag  # the freestream is −x: drag along it is −X
+        forces[:, 1] = np.sin(phase)
+        return ForceHistory(t, forces, np.zeros((n, 6)), forces)
+
+    along = np.array([-1.0, 0.0, 0.0])
+    steady = history(2.0 + 0.1 * np.sin(2 * phase))
+    status, message, averaged = _stationary_shedding(steady, along, "not-converged", "")
+    assert status == "converged" and "halves differ by 0.0%" in message
+    assert averaged == pytest.approx(6 * STEPS_PER_PERIOD * 0.01)
+    growing = history(np.linspace(1.5, 2.3, n))
+    assert _stationary_shedding(growing, along, "not-converged", "")[0] == "not-converged"
+    short = ForceHistory(t[:10], np.zeros((10, 6)), np.zeros((10, 6)), np.zeros((10, 6)))
+    assert _stationary_shedding(short, along, "timed-out", "m") == ("timed-out", "m", None)
