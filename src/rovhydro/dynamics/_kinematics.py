@@ -1,5 +1,7 @@
 """Kinematics with zyx Euler angles: η̇ = J(η)ν (Fossen 2021, Ch. 2).
 
+R(Θ) itself has its one home in ``rovhydro.spec`` (``rotation_matrix``), re-exported here.
+
 η = [x, y, z, φ, θ, ψ] (NED position [m], roll, pitch, yaw [rad]); ν = [u, v, w, p, q, r].
 All functions accept leading batch axes.
 """
@@ -7,6 +9,9 @@ All functions accept leading batch axes.
 from __future__ import annotations
 
 import numpy as np
+
+from rovhydro.spec import rotation_from_trig as rotation_from_trig
+from rovhydro.spec import rotation_matrix as rotation_matrix
 
 # cos θ below this is the Euler-angle singularity θ = ±90° (≈ 1e-3 rad away). For zyx angles
 # θ ∈ [−90°, 90°], so cos θ ≥ 0 always: a negative cos θ means a step (or an RK4 stage) jumped
@@ -16,29 +21,6 @@ SINGULARITY_COS_THETA = 1e-3
 
 class EulerSingularityError(ValueError):
     """The pitch angle reached θ = ±90°, where zyx Euler angles are singular."""
-
-
-def rotation_matrix(theta_nb: np.ndarray) -> np.ndarray:
-    """Body-to-NED rotation R(Θ) (…, 3, 3) for Θ = [φ, θ, ψ] (…, 3) [rad] (Fossen 2021, §2.2.1)."""
-    theta_nb = np.asarray(theta_nb, dtype=float)
-    return rotation_from_trig(np.cos(theta_nb), np.sin(theta_nb))
-
-
-def rotation_from_trig(cos: np.ndarray, sin: np.ndarray) -> np.ndarray:
-    """R(Θ) (…, 3, 3) from cos Θ and sin Θ (…, 3) (Fossen 2021, §2.2.1)."""
-    cphi, cth, cpsi = cos[..., 0], cos[..., 1], cos[..., 2]
-    sphi, sth, spsi = sin[..., 0], sin[..., 1], sin[..., 2]
-    out = np.empty(cos.shape[:-1] + (3, 3))
-    out[..., 0, 0] = cpsi * cth
-    out[..., 0, 1] = -spsi * cphi + cpsi * sth * sphi
-    out[..., 0, 2] = spsi * sphi + cpsi * cphi * sth
-    out[..., 1, 0] = spsi * cth
-    out[..., 1, 1] = cpsi * cphi + sphi * sth * spsi
-    out[..., 1, 2] = -cpsi * sphi + sth * spsi * cphi
-    out[..., 2, 0] = -sth
-    out[..., 2, 1] = cth * sphi
-    out[..., 2, 2] = cth * cphi
-    return out
 
 
 def check_pitch(theta: np.ndarray, t: float | None = None) -> None:

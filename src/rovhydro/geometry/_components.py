@@ -44,12 +44,12 @@ A CAD file is a component too (read, repaired and decimated by :mod:`._mesh_impo
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 
+from rovhydro.spec import rotation_matrix_deg
 from rovhydro.spec._geometry import (
     BODY_AXES,
     DEFAULT_KIND,
@@ -73,22 +73,7 @@ class Pose:
 
     def rotation_matrix(self) -> np.ndarray:
         """R(Θ) from the local to the body frame, z-y-x convention (Fossen 2021, Eq. 2.18)."""
-        phi, theta, psi = (math.radians(a) for a in self.rotation_deg)
-        cf, sf, ct, st, cp, sp = (
-            math.cos(phi),
-            math.sin(phi),
-            math.cos(theta),
-            math.sin(theta),
-            math.cos(psi),
-            math.sin(psi),
-        )
-        return np.array(
-            [
-                [cp * ct, -sp * cf + cp * st * sf, sp * sf + cp * cf * st],
-                [sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf],
-                [-st, ct * sf, ct * cf],
-            ]
-        )
+        return rotation_matrix_deg(self.rotation_deg)
 
     def matrix(self) -> np.ndarray:
         """4x4 homogeneous transform local → body."""

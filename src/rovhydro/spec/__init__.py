@@ -32,6 +32,7 @@ from ._names import (
     direction_vector,
     parse_name,
 )
+from ._rotation import rotation_from_trig, rotation_matrix, rotation_matrix_deg
 from ._tether import (
     TetherSpec,
     ThrusterCurveSpec,
@@ -77,6 +78,9 @@ __all__ = [
     "move_mass_matrix",
     "parse_name",
     "read_force_table",
+    "rotation_from_trig",
+    "rotation_matrix",
+    "rotation_matrix_deg",
     "skew",
     "tether_from_dict",
     "vector3",

@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from ._names import parse_name
+from ._rotation import rotation_matrix_deg
 
 BUOYANCY_RATIO_WARN = (0.9, 1.1)
 BUOYANCY_RATIO_REFUSE = (0.5, 2.0)
@@ -192,17 +193,7 @@ def _component_boxes(geometry: Any) -> list[tuple[np.ndarray, np.ndarray]]:
             else:
                 half = 0.5 * np.asarray(c.size_m, dtype=float)
             lo, hi = -half, half
-        phi, theta, psi = np.radians(c.rotation_deg)
-        cx, sx = np.cos(phi), np.sin(phi)
-        cy, sy = np.cos(theta), np.sin(theta)
-        cz, sz = np.cos(psi), np.sin(psi)
-        rot = np.array(
-            [
-                [cz * cy, -sz * cx + cz * sy * sx, sz * sx + cz * cx * sy],
-                [sz * cy, cz * cx + sx * sy * sz, -cz * sx + sy * sz * cx],
-                [-sy, cy * sx, cy * cx],
-            ]
-        )
+        rot = rotation_matrix_deg(c.rotation_deg)
         centre, half = 0.5 * (lo + hi), 0.5 * (hi - lo)
         centre = rot @ centre + np.asarray(c.position_m, dtype=float)
         half = np.abs(rot) @ half
