@@ -24,6 +24,7 @@ from ._common import (
     fluid_from_options,
     friendly_errors,
 )
+from ._progress import progress_bar
 
 campaign_app = typer.Typer(
     help="CFD campaigns: test matrices, a crash-safe store, Dask.", no_args_is_help=True
@@ -249,29 +250,11 @@ def run(
 
 def _run_with_progress(plan, executor, retry_failed: bool, show: bool, run_campaign):
     """Run the campaign under a rich progress bar: done / failed / remaining and an ETA."""
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TextColumn,
-        TimeElapsedColumn,
-        TimeRemainingColumn,
-    )
-
-    bar = Progress(
-        TextColumn("[bold]campaign"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TextColumn(
-            "done {task.fields[done]} · failed {task.fields[failed]} · "
-            "remaining {task.fields[remaining]} · running "
-            "{task.fields[running]}"
-        ),
-        TimeElapsedColumn(),
-        TextColumn("ETA"),
-        TimeRemainingColumn(),
-        console=console,
-        disable=not show,
+    bar = progress_bar(
+        "campaign",
+        "done {task.fields[done]} · failed {task.fields[failed]} · "
+        "remaining {task.fields[remaining]} · running {task.fields[running]}",
+        show=show,
     )
     with bar:
         task = bar.add_task(

@@ -10,6 +10,7 @@ import typer
 from rich.markup import escape
 
 from ._common import console, friendly_errors
+from ._progress import progress_bar
 
 EXECUTOR_HELP = (
     "CFD runs: local (one run on up to 2 ranks), local:JOBSxNP (e.g. local:1x2), "
@@ -104,23 +105,13 @@ def characterize(
     With --forces FORCES.csv, measured forces take the place of the fidelity's runs and the
     same stages follow (identification, model.json, maneuvers, report).
     """
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
-
     from rovhydro.characterize import characterize as run_characterize
 
     chosen = parse_executor(executor)
     from rovhydro.characterize import cell_budget_line
 
     console.print(cell_budget_line(fidelity), markup=False, highlight=False)
-    bars = Progress(
-        TextColumn("[bold]{task.description:<15}"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TimeElapsedColumn(),
-        TextColumn("{task.fields[info]}"),
-        console=console,
-        disable=not progress,
-    )
+    bars = progress_bar("{task.description:<15}", "{task.fields[info]}", show=progress)
     with bars:
         result = run_characterize(
             vehicle_toml,

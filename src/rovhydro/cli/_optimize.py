@@ -15,6 +15,7 @@ import typer
 from rovhydro._jsonio import write_json
 
 from ._common import console, friendly_errors, note_replacing
+from ._progress import progress_bar
 
 optimize_app = typer.Typer(
     help="Shape optimization: sweep fits with a sound minimum; surrogate-based optimizer.",
@@ -277,23 +278,7 @@ class _EvaluationBar:
     """A rich progress bar over the optimizer's evaluations (``Evaluation.index`` + 1 done)."""
 
     def __init__(self, budget: int, show: bool) -> None:
-        from rich.progress import (
-            BarColumn,
-            MofNCompleteColumn,
-            Progress,
-            TextColumn,
-            TimeElapsedColumn,
-        )
-
-        self.bar = Progress(
-            TextColumn("[bold]optimize"),
-            BarColumn(),
-            MofNCompleteColumn(),
-            TextColumn("best {task.fields[best]}"),
-            TimeElapsedColumn(),
-            console=console,
-            disable=not show,
-        )
+        self.bar = progress_bar("optimize", "best {task.fields[best]}", show=show)
         self.task = self.bar.add_task("optimize", total=budget, best="–")
         self.best = None
 

@@ -7,6 +7,7 @@ from pathlib import Path
 import typer
 
 from ._common import console, friendly_errors, output_folder
+from ._progress import progress_bar
 
 SCENARIO_HELP = "speed-step | turning | drift | zigzag | station-keeping | tether-drift"
 
@@ -77,15 +78,6 @@ def simulate(
     The trajectory is streamed to disk (bounded memory) with a progress bar on long runs; a
     step beyond the model's RK4 stability limit is refused with the largest stable step.
     """
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TextColumn,
-        TimeElapsedColumn,
-        TimeRemainingColumn,
-    )
-
     from rovhydro.dynamics import CurrentProfile
     from rovhydro.maneuver import (
         is_tethered_run,
@@ -144,16 +136,7 @@ def simulate(
                 console.print(f"[yellow]warning:[/] {w}")
             console.print(f"wrote {out}/ensemble.nc, metrics.json (monte_carlo), {scenario}.png")
             return
-        with Progress(
-            TextColumn(f"simulate {scenario}"),
-            BarColumn(),
-            MofNCompleteColumn(),
-            TextColumn("steps"),
-            TimeElapsedColumn(),
-            TimeRemainingColumn(),
-            console=console,
-            transient=True,
-        ) as bar:
+        with progress_bar(f"simulate {scenario}", "steps", transient=True) as bar:
             task = bar.add_task("simulate", total=None)
 
             def progress(done: int, total: int) -> None:
