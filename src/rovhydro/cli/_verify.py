@@ -68,6 +68,11 @@ def verify(
     _print_summary(out)
 
 
+# the keys of vv.VV_KEYS the summary leaves out: ε21, ε32 are in the JSON, the convergence
+# class is in the title
+_NOT_IN_THE_TABLE = ("eps21", "eps32", "convergence")
+
+
 def _fmt(value: object) -> str:
     return "—" if value is None else f"{value:.6g}" if isinstance(value, float) else str(value)
 
@@ -75,26 +80,14 @@ def _fmt(value: object) -> str:
 def _print_summary(out: dict) -> None:
     from rich.table import Table
 
+    from rovhydro.vv import VV_KEYS
+
     table = Table(title=f"grid study: {out['n_grids']} grids, {out['convergence']}")
     table.add_column("quantity")
     table.add_column("value", justify="right")
-    for key in (
-        "R",
-        "p",
-        "C",
-        "delta",
-        "U",
-        "delta_star",
-        "U_C",
-        "S_C",
-        "E",
-        "E_pct",
-        "U_V",
-        "validated",
-        "E_C",
-        "U_VC",
-        "validated_C",
-    ):
+    for key in VV_KEYS:
+        if key in _NOT_IN_THE_TABLE:
+            continue
         table.add_row(key, _fmt(out[key]))
     if "lsq" in out:
         lsq = out["lsq"]

@@ -39,13 +39,13 @@ class Verification:
     eps32: float
     R: float | None
     convergence: str
-    p: float | None
-    C: float | None
-    delta: float | None
-    U: float | None
-    delta_star: float | None
-    U_C: float | None
-    S_C: float | None
+    p: float | None = None
+    C: float | None = None
+    delta: float | None = None
+    U: float | None = None
+    delta_star: float | None = None
+    U_C: float | None = None
+    S_C: float | None = None
     note: str = ""
 
     def as_dict(self) -> dict:
@@ -145,14 +145,12 @@ def verify_grids(
             eps32,
             None,
             GRID_INDEPENDENT,
-            None,
-            None,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            s1,
-            "all three solutions are equal: no grid dependence to estimate",
+            delta=0.0,
+            U=0.0,
+            delta_star=0.0,
+            U_C=0.0,
+            S_C=s1,
+            note="all three solutions are equal: no grid dependence to estimate",
         )
     if eps32 == 0.0:
         return Verification(
@@ -160,14 +158,7 @@ def verify_grids(
             eps32,
             None,
             UNDETERMINED,
-            None,
-            None,
-            None,
-            None,
-            None,
-            None,
-            None,
-            "eps32 = 0 but eps21 != 0: R is infinite (the change grows on "
+            note="eps32 = 0 but eps21 != 0: R is infinite (the change grows on "
             "refinement); no uncertainty can be estimated",
         )
     big_r = eps21 / eps32
@@ -177,14 +168,8 @@ def verify_grids(
             eps32,
             0.0,
             UNDETERMINED,
-            None,
-            None,
-            None,
-            abs(eps32),
-            None,
-            None,
-            None,
-            "eps21 = 0 but eps32 != 0: the order is infinite; U is "
+            U=abs(eps32),
+            note="eps21 = 0 but eps32 != 0: the order is infinite; U is "
             "bounded by |eps32| and no correction is made",
         )
     if big_r >= 1.0:
@@ -193,14 +178,7 @@ def verify_grids(
             eps32,
             big_r,
             MONOTONIC_DIVERGENCE,
-            None,
-            None,
-            None,
-            None,
-            None,
-            None,
-            None,
-            "R >= 1: the solution diverges; no uncertainty",
+            note="R >= 1: the solution diverges; no uncertainty",
         )
     if big_r <= -1.0:
         return Verification(
@@ -208,14 +186,7 @@ def verify_grids(
             eps32,
             big_r,
             OSCILLATORY_DIVERGENCE,
-            None,
-            None,
-            None,
-            None,
-            None,
-            None,
-            None,
-            "R <= -1: the oscillation grows; no uncertainty",
+            note="R <= -1: the oscillation grows; no uncertainty",
         )
     if big_r < 0.0:
         half_range = 0.5 * (max(s1, s2, s3) - min(s1, s2, s3))
@@ -224,14 +195,8 @@ def verify_grids(
             eps32,
             big_r,
             OSCILLATORY_CONVERGENCE,
-            None,
-            None,
-            None,
-            half_range,
-            None,
-            None,
-            None,
-            "oscillatory convergence: U is half the range of the three solutions",
+            U=half_range,
+            note="oscillatory convergence: U is half the range of the three solutions",
         )
     p = observed_order(eps21, eps32, ratio, None if ratio32 is None else r32)
     rp = ratio**p
