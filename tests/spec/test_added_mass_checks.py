@@ -145,3 +145,16 @@ def test_the_same_checks_apply_to_an_inline_matrix():
     data["added_mass"] = a.tolist()
     with pytest.raises(SpecError, match=r"field '\(top level\)': added_mass: .*positive definite"):
         vehicle_from_dict(data, base_dir=EXAMPLES)
+
+
+def test_one_reader_of_the_file_serves_the_vehicle_and_the_addedmass_stage(folder):
+    from rovhydro import addedmass, spec
+
+    assert addedmass.read_added_mass_file is spec.read_added_mass_file
+    (folder / FILE.name).unlink()
+    with pytest.raises(
+        SpecError, match=r"added_mass_file.*does not exist; run `rovhydro added-mass"
+    ):
+        _load(folder)
+    with pytest.raises(FileNotFoundError, match=r"does not exist; run `rovhydro added-mass"):
+        addedmass.read_added_mass_file(folder / FILE.name)

@@ -2,7 +2,9 @@
 
 Written by ``rovhydro added-mass`` and by ``rovhydro characterize``; read by ``characterize``
 and, through ``added_mass_file``, by :class:`rovhydro.spec.Vehicle` (which needs only
-``matrix`` and ``reference_point_m``). Keys:
+``matrix``, ``reference_point_m`` and ``rho``). Its one reader, ``read_added_mass_file``, is
+``rovhydro.spec``'s (re-exported here): the vehicle reads the file when it loads, and the spec
+imports no later stage. Keys:
 
 ``matrix`` (6, 6) [SI], ``reference_point_m`` [m], ``rho`` [kg/m³], ``panels``, ``order``,
 ``asymmetry`` (‖A − Aᵀ‖/‖A‖ before symmetrising), ``vehicle``, ``fluid``, ``case`` (seed 001
@@ -28,6 +30,7 @@ import numpy as np
 
 from rovhydro._jsonio import write_json
 from rovhydro.spec import Fluid, vector3
+from rovhydro.spec import read_added_mass_file as read_added_mass_file
 
 from ._bem import AddedMass, added_mass_bem
 from ._symmetry import impose_port_starboard_symmetry
@@ -191,26 +194,6 @@ def write_added_mass_file(path: Path, record: dict) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     write_json(path, record)
     return path
-
-
-def read_added_mass_file(path: Path) -> dict:
-    """The record of an ``added_mass.json``, its ``matrix`` checked to be 6x6 and finite."""
-    path = Path(path)
-    try:
-        record = json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise FileNotFoundError(
-            f"{path}: no added-mass file; run `rovhydro added-mass VEHICLE.toml --json {path}`"
-        ) from None
-    except json.JSONDecodeError as err:
-        raise ValueError(f"{path}: not JSON ({err})") from None
-    try:
-        matrix = np.asarray(record["matrix"], dtype=float)
-    except (KeyError, TypeError, ValueError):
-        matrix = np.empty(0)
-    if matrix.shape != (6, 6) or not np.all(np.isfinite(matrix)):
-        raise ValueError(f"{path}: 'matrix' must be a finite 6x6 added-mass matrix [SI]")
-    return record
 
 
 def _from_dict(data: dict) -> AddedMass:

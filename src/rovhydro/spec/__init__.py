@@ -4,6 +4,7 @@ captive-model forces; validated input data.
 Depends on: nothing else in rovhydro (pydantic, numpy).
 """
 
+from ._added_mass import AddedMassFileMissing, read_added_mass_file
 from ._checks import SpecWarning
 from ._coefficients import Coefficient, CoefficientSet
 from ._fluid import GRAVITY_M_S2, Fluid, fluid_from_mapping
@@ -44,6 +45,7 @@ from ._tether import (
 from ._vehicle import OWN_AXIS_DAMPING, ThrusterSpec, Vehicle, move_mass_matrix, skew
 
 __all__ = [
+    "AddedMassFileMissing",
     "ANGLE_COLUMNS",
     "Coefficient",
     "CoefficientSet",
@@ -77,6 +79,7 @@ __all__ = [
     "load_vehicle",
     "move_mass_matrix",
     "parse_name",
+    "read_added_mass_file",
     "read_force_table",
     "rotation_from_trig",
     "rotation_matrix",

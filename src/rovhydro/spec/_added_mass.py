@@ -38,32 +38,88 @@ MAGNITUDE_BAND = (0.02, 10.0)
 PSD_TOLERANCE = 1e-9
 
 
-def read_added_mass_file(path: Path, field: str) -> tuple[np.ndarray, np.ndarray, float | None]:
-    """(matrix, reference point [m], rho [kg/m³] or None) from an added-mass JSON file."""
-    if not path.is_file():
+class AddedMassFileMissing(FileNotFoundError, ValueError):
+    """No ``added_mass.json`` at the path: a missing input file, and a ``ValueError`` so that
+    inside the vehicle's validation it becomes a ``SpecError`` naming the field."""
+
+
+def _finite_6x6(matrix, where: str, key: str) -> np.ndarray:
+    """``matrix`` as a (6, 6) float array, or a ValueError naming ``where``, ``key`` and the fault."""
+    try:
+        a = np.asarray(matrix, dtype=float)
+    except (TypeError, ValueError):
+        a = np.empty((len(matrix), 0))  # ragged rows
+    need = f"'{key}' must be a finite 6x6 added-mass matrix [SI], surge … yaw"
+    if a.shape != (6, 6):
+        raise ValueError(f"{where}: the added mass must be 6x6 (got shape {a.shape}); {need}")
+    if not np.all(np.isfinite(a)):
+        bad = [list(map(int, ij)) for ij in np.argwhere(~np.isfinite(a))[:3]]
         raise ValueError(
-            f"{field} = {path.name!r}: {path} does not exist; run "
-            "`rovhydro added-mass VEHICLE.toml --json added_mass.json` or fix the path"
+            f"{where}: the added mass has NaN/inf entries at (row, column) {bad}; {need}"
+        )
+    return a
+
+
+def read_added_mass_file(path: Path, field: str | None = None) -> dict:
+    """The record of an ``added_mass.json``: the one reader of the file.
+
+    The file is written by ``rovhydro.addedmass`` (which documents every key); the vehicle
+    reads it on load (``added_mass_file``) and ``rovhydro.addedmass.read_added_mass_file`` is
+    this function. Checked here: valid JSON, an object whose ``matrix`` is a finite 6x6,
+    ``reference_point_m`` 3 finite numbers [m] (default the origin) and ``rho`` a number
+    [kg/m³] or absent. The physics of the matrix (symmetry, positive definiteness, the
+    fluid's ρ) is :func:`checked_added_mass`, which the vehicle applies.
+
+    Parameters
+    ----------
+    path : the file.
+    field : the input field that named the file (``"added_mass_file"``), for the messages.
+
+    Raises
+    ------
+    AddedMassFileMissing
+        no such file (a ``FileNotFoundError`` and a ``ValueError``), saying how to make it.
+    ValueError
+        not JSON or a key of the wrong type, naming the field, the path and the key.
+    """
+    path = Path(path)
+    where = f"{field}: {path}" if field else str(path)
+    if not path.is_file():
+        named = f"{field} = {path.name!r}: " if field else ""
+        raise AddedMassFileMissing(
+            f"{named}{path} does not exist; run "
+            f"`rovhydro added-mass VEHICLE.toml --json {path.name}` or fix the path"
         )
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
     except (json.JSONDecodeError, UnicodeDecodeError) as err:
-        raise ValueError(f"{field}: {path} is not valid JSON ({err}); rewrite it") from None
+        raise ValueError(f"{where} is not valid JSON ({err}); rewrite it") from None
     if not isinstance(data, dict) or "matrix" not in data:
-        raise ValueError(f"{field}: {path} has no 'matrix' (a 6x6 list of rows) [SI]")
+        raise ValueError(f"{where} has no 'matrix' (a 6x6 list of rows) [SI]")
     try:
         matrix = np.array(data["matrix"], dtype=float)
         point = np.array(data.get("reference_point_m", [0.0, 0.0, 0.0]), dtype=float)
-        rho = data.get("rho")
-        rho = None if rho is None else float(rho)
+        if data.get("rho") is not None:
+            float(data["rho"])
     except (TypeError, ValueError):
         raise ValueError(
-            f"{field}: {path}: 'matrix' must be 6 rows of 6 numbers, 'reference_point_m' 3 "
+            f"{where}: 'matrix' must be 6 rows of 6 numbers, 'reference_point_m' 3 "
             "numbers and 'rho' a number"
         ) from None
+    _finite_6x6(matrix, where, "matrix")
     if point.shape != (3,) or not np.all(np.isfinite(point)):
-        raise ValueError(f"{field}: {path}: reference_point_m must be 3 finite numbers [m]")
-    return matrix, point, rho
+        raise ValueError(f"{where}: reference_point_m must be 3 finite numbers [m]")
+    return data
+
+
+def added_mass_of_record(record: dict) -> tuple[np.ndarray, np.ndarray, float | None]:
+    """(matrix, reference point [m], rho [kg/m³] or None) of a :func:`read_added_mass_file` record."""
+    rho = record.get("rho")
+    return (
+        np.array(record["matrix"], dtype=float),
+        np.array(record.get("reference_point_m", [0.0, 0.0, 0.0]), dtype=float),
+        None if rho is None else float(rho),
+    )
 
 
 def checked_added_mass(
@@ -86,15 +142,7 @@ def checked_added_mass(
     file_rho : density the matrix was computed for [kg/m³] (None: not stated).
     displaced_mass_kg : ρ∇ [kg] of the vehicle.
     """
-    try:
-        a = np.asarray(matrix, dtype=float)
-    except (TypeError, ValueError):
-        a = np.empty((len(matrix), 0))  # ragged rows
-    if a.shape != (6, 6):
-        raise ValueError(f"{where}: the added mass must be 6x6 (got shape {a.shape})")
-    if not np.all(np.isfinite(a)):
-        bad = [list(map(int, ij)) for ij in np.argwhere(~np.isfinite(a))[:3]]
-        raise ValueError(f"{where}: the added mass has NaN/inf entries at (row, column) {bad}")
+    a = _finite_6x6(matrix, where, "added_mass")
     scale = float(np.abs(a).max())
     if scale == 0.0:
         return a

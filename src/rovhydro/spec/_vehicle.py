@@ -15,7 +15,7 @@ from typing import Any, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, field_validator, model_validator
 
-from ._added_mass import checked_added_mass, read_added_mass_file
+from ._added_mass import added_mass_of_record, checked_added_mass, read_added_mass_file
 from ._checks import (
     SpecWarning,
     check_buoyancy_ratio,
@@ -321,8 +321,10 @@ class Vehicle(BaseModel):
             point, file_rho, where = np.array(self.added_mass_reference_m), None, "added_mass"
         else:
             where = f"added_mass_file = {self.added_mass_file!r}"
-            matrix, point, file_rho = read_added_mass_file(
-                Path(self.base_dir) / str(self.added_mass_file), "added_mass_file"
+            matrix, point, file_rho = added_mass_of_record(
+                read_added_mass_file(
+                    Path(self.base_dir) / str(self.added_mass_file), "added_mass_file"
+                )
             )
         rho = self.fluid_properties.rho
         return checked_added_mass(
