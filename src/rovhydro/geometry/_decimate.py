@@ -51,6 +51,32 @@ def _pymeshlab():
     return pymeshlab
 
 
+def quadric_collapse(
+    vertices: np.ndarray, faces: np.ndarray, target_triangles: int, *, keep_boundary: bool = False
+) -> trimesh.Trimesh:
+    """MeshLab's topology- and normal-preserving quadric edge collapse to ``target_triangles``.
+
+    The one set of collapse settings (quality threshold 0.3, planar quadrics) of every
+    decimation; ``keep_boundary`` also holds an open surface's boundary in place (weight 10),
+    as the seam of a mirrored half. Returns the result unprocessed (vertices not merged).
+    """
+    ml = _pymeshlab()
+    meshes = ml.MeshSet()
+    meshes.add_mesh(ml.Mesh(np.asarray(vertices, float), np.asarray(faces, np.int32)))
+    boundary = {"preserveboundary": True, "boundaryweight": 10.0} if keep_boundary else {}
+    meshes.meshing_decimation_quadric_edge_collapse(
+        targetfacenum=int(target_triangles),
+        **boundary,
+        preservetopology=True,
+        preservenormal=True,
+        planarquadric=True,
+        qualitythr=0.3,
+        autoclean=True,
+    )
+    result = meshes.current_mesh()
+    return trimesh.Trimesh(result.vertex_matrix(), result.face_matrix(), process=False)
+
+
 def decimate(
     mesh: trimesh.Trimesh, target_triangles: int, report: bool = True
 ) -> tuple[trimesh.Trimesh, DecimationChange | None]:
@@ -68,21 +94,9 @@ def decimate(
         return mesh, DecimationChange(n, n, 0.0, 0.0, {a: 0.0 for a in "xyz"})
     from ._repair import manifold_of, trimesh_of
 
-    ml = _pymeshlab()
     h = math.sqrt(4.0 * float(mesh.area) / (target_triangles * math.sqrt(3.0)))
     base = trimesh_of(manifold_of(mesh).refine_to_length(h))
-    meshes = ml.MeshSet()
-    meshes.add_mesh(ml.Mesh(np.asarray(base.vertices, float), np.asarray(base.faces, np.int32)))
-    meshes.meshing_decimation_quadric_edge_collapse(
-        targetfacenum=int(target_triangles),
-        preservetopology=True,
-        preservenormal=True,
-        planarquadric=True,
-        qualitythr=0.3,
-        autoclean=True,
-    )
-    result = meshes.current_mesh()
-    out = trimesh.Trimesh(result.vertex_matrix(), result.face_matrix(), process=False)
+    out = quadric_collapse(base.vertices, base.faces, target_triangles)
     out.merge_vertices()
     out.remove_unreferenced_vertices()
     trimesh.repair.fix_normals(out, multibody=True)

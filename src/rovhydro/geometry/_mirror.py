@@ -114,28 +114,14 @@ def decimate_half(half: trimesh.Trimesh, target_triangles: int) -> trimesh.Trime
     """
     import manifold3d as m3
 
-    from ._decimate import SHAPE_TOLERANCE, _pymeshlab
+    from ._decimate import SHAPE_TOLERANCE, quadric_collapse
 
     scale = float(np.linalg.norm(half.extents))
     on_plane = np.abs(half.vertices[:, 1]) <= SEAM_TOL * scale
     cap = on_plane[half.faces].all(axis=1)
-    ml = _pymeshlab()
-    meshes = ml.MeshSet()
-    meshes.add_mesh(
-        ml.Mesh(np.asarray(half.vertices, float), np.asarray(half.faces[~cap], np.int32))
+    open_half = quadric_collapse(
+        half.vertices, half.faces[~cap], target_triangles, keep_boundary=True
     )
-    meshes.meshing_decimation_quadric_edge_collapse(
-        targetfacenum=int(target_triangles),
-        preserveboundary=True,
-        boundaryweight=10.0,
-        preservetopology=True,
-        preservenormal=True,
-        planarquadric=True,
-        qualitythr=0.3,
-        autoclean=True,
-    )
-    result = meshes.current_mesh()
-    open_half = trimesh.Trimesh(result.vertex_matrix(), result.face_matrix(), process=False)
     open_half.merge_vertices()
     vertices = np.asarray(open_half.vertices, dtype=float).copy()
     caps = []
