@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+import tomllib
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -91,3 +93,19 @@ def test_statuses_are_defined_once_in_order():
     assert RunStatus("not-converged").has_forces and not RunStatus.DIVERGED.has_forces
     assert RunStatus("mesh-lost-geometry").is_final
     assert not RunStatus.MESH_LOST_GEOMETRY.has_forces
+
+
+def test_a_vehicles_template_takes_moments_about_its_cg_in_its_fluid():
+    from rovhydro.spec import fluid_from_mapping, load_vehicle
+
+    toml = Path(__file__).parents[2] / "examples" / "sjtu-4500m-model.toml"
+    vehicle = load_vehicle(toml)
+    template = RunSpec.vehicle_template(vehicle, n_procs=2)
+    # the CG as the TOML states it, not as RunSpec computed it
+    cg = tomllib.loads(toml.read_text(encoding="utf-8"))["cg_m"]
+    assert template.reference_point_m == pytest.approx(tuple(cg))
+    assert template.fluid == vehicle.fluid_properties
+    assert template.n_procs == 2 and template.speed == pytest.approx(1.0)
+    sea = fluid_from_mapping({"kind": "sea", "temperature_c": 10.0})
+    assert RunSpec.vehicle_template(vehicle, sea).fluid.rho == pytest.approx(sea.rho)
+    assert sea.rho > vehicle.fluid_properties.rho  # the given fluid, not the vehicle's

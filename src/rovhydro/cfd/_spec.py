@@ -10,10 +10,14 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass, field, replace
 from enum import StrEnum
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from rovhydro.spec import DIRECTION_VECTORS, Fluid, direction_vector, vector3
+
+if TYPE_CHECKING:
+    from rovhydro.spec import Vehicle
 
 TURBULENCE_MODELS = ("kOmegaSST", "kEpsilon", "RNGkEpsilon")
 SOLVERS = ("simpleFoam", "pimpleFoam")
@@ -212,6 +216,21 @@ class RunSpec:
             )
         if (self.n_layers is not None and self.n_layers < 0) or self.layer_expansion <= 1.0:
             raise ValueError("layers: n_layers ≥ 0 (or None: automatic) and layer_expansion > 1")
+
+    # --- the template of a vehicle's runs ----------------------------------------------
+    @classmethod
+    def vehicle_template(cls, vehicle: Vehicle, fluid: Fluid | None = None, **kwargs) -> RunSpec:
+        """The settings a vehicle's campaign shares: its fluid (or ``fluid``), moments about
+        its CG (``vehicle.r_g`` [m]); ``kwargs`` are the other fields.
+
+        The velocity is a placeholder (+x at 1 m/s): every run of a test matrix sets its own.
+        """
+        return cls(
+            (1.0, 0.0, 0.0),
+            vehicle.fluid_properties if fluid is None else fluid,
+            reference_point_m=tuple(vehicle.r_g),
+            **kwargs,
+        )
 
     # --- constructors from the CLI's three forms ---------------------------------------
     @classmethod

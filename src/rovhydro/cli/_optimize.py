@@ -14,7 +14,16 @@ import typer
 
 from rovhydro._jsonio import write_json
 
-from ._common import console, friendly_errors, note_replacing
+from ._common import (
+    DensityOption,
+    FluidKindOption,
+    SalinityOption,
+    TemperatureOption,
+    ViscosityOption,
+    console,
+    friendly_errors,
+    note_replacing,
+)
 from ._progress import progress_bar
 
 optimize_app = typer.Typer(
@@ -201,11 +210,11 @@ def run(
         bool, typer.Option("--wake/--no-wake", help="foamToVTK output and wake slices.")
     ] = True,
     progress: Annotated[bool, typer.Option("--progress/--no-progress")] = True,
-    fluid: Annotated[str | None, typer.Option(help="fresh|sea (default: the vehicle's)")] = None,
-    temperature_c: Annotated[float | None, typer.Option(help="water temperature \\[°C]")] = None,
-    salinity_g_kg: Annotated[float | None, typer.Option(help="salinity \\[g/kg]")] = None,
-    rho: Annotated[float | None, typer.Option(help="density \\[kg/m³] (with --nu)")] = None,
-    nu: Annotated[float | None, typer.Option(help="kinematic viscosity \\[m²/s]")] = None,
+    fluid: FluidKindOption = None,
+    temperature_c: TemperatureOption = None,
+    salinity_g_kg: SalinityOption = None,
+    rho: DensityOption = None,
+    nu: ViscosityOption = None,
 ) -> None:
     """Optimise buoyancy-block geometry against CFD drag; cached, resumable; before/after report."""
     from rovhydro.campaign import LocalExecutor
@@ -223,10 +232,9 @@ def run(
     water = fluid_from_options(
         fluid, temperature_c, salinity_g_kg, rho, nu, default=vehicle.fluid_properties
     )
-    template = RunSpec(
-        (1.0, 0.0, 0.0),
+    template = RunSpec.vehicle_template(
+        vehicle,
         water,
-        reference_point_m=tuple(vehicle.r_g),
         mesh_level=mesh_level(mesh),
         domain=box,
         n_layers=layers,
