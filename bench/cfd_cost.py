@@ -10,27 +10,17 @@ the same process (parallel speed-up, level-2 cost). Usage:
 
 from __future__ import annotations
 
-import argparse
 import tempfile
 from pathlib import Path
 
-from rovhydro.cfd import RunSpec, StoppingRule, run_case, write_body_case, write_vehicle_stl
-from rovhydro.spec import load_vehicle
+from _shared import cfd_parser, run_options
 
-EXAMPLE = Path(__file__).parents[1] / "examples" / "sjtu-4500m-model.toml"
+from rovhydro.cfd import RunSpec, run_case, write_body_case, write_vehicle_stl
+from rovhydro.spec import load_vehicle
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--vehicle", default=str(EXAMPLE))
-    parser.add_argument("--speed", type=float, default=1.0)
-    parser.add_argument(
-        "--member-cells",
-        type=float,
-        default=1.5,
-        help="member-aware refinement, cells across a member (0: off)",
-    )
-    parser.add_argument("--max-iterations", type=int, default=400)
+    parser = cfd_parser(__doc__.splitlines()[0])
     parser.add_argument("--work", default=None)
     args = parser.parse_args()
     work = Path(args.work or tempfile.mkdtemp(prefix="cfd-cost-"))
@@ -54,8 +44,7 @@ def main() -> None:
                 reference_point_m=tuple(vehicle.r_g),
                 mesh_level=level,
                 n_procs=ranks,
-                member_cells=args.member_cells or None,
-                stopping=StoppingRule(max_iterations=args.max_iterations),
+                **run_options(args),
             )
             case = work / f"level{level}-np{ranks}"
             write_body_case(case, spec, stl)

@@ -8,41 +8,18 @@ process: the `estimate` fidelity (no CFD).
 
 from __future__ import annotations
 
-import argparse
-import shutil
-import tempfile
-import time
-from pathlib import Path
-
 import numpy as np
-
-from rovhydro.campaign import LocalExecutor
-from rovhydro.characterize import characterize
-
-ROOT = Path(__file__).resolve().parents[1]
-EXAMPLE = ROOT / "examples" / "sjtu-4500m-model.toml"
-TABLE6 = ROOT / "examples" / "data" / "seed001_table6.csv"
-
-
-def _run(level: str, out: Path, jobs: int, n_procs: int):
-    if out.exists():
-        shutil.rmtree(out)  # a clean folder: nothing reused
-    started = time.perf_counter()
-    result = characterize(
-        EXAMPLE, out, level, experiment_csv=TABLE6, executor=LocalExecutor(jobs, n_procs)
-    )
-    return result, time.perf_counter() - started
+from _shared import EXAMPLE, characterize_parser, timed_characterize
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=Path(tempfile.gettempdir()) / "bench-char")
-    parser.add_argument("--fidelity", default="quick")
-    parser.add_argument("--jobs", type=int, default=1, help="CFD runs at once")
-    parser.add_argument("--np", type=int, default=2, help="MPI ranks per CFD run")
-    args = parser.parse_args()
-    baseline, baseline_s = _run("estimate", args.out / "estimate", args.jobs, args.np)
-    result, total_s = _run(args.fidelity, args.out / args.fidelity, args.jobs, args.np)
+    args = characterize_parser(__doc__.splitlines()[0], "bench-char").parse_args()
+    baseline, baseline_s = timed_characterize(
+        EXAMPLE, "estimate", args.out / "estimate", args.jobs, args.np
+    )
+    result, total_s = timed_characterize(
+        EXAMPLE, args.fidelity, args.out / args.fidelity, args.jobs, args.np
+    )
     print(
         f"\n{args.fidelity} on {EXAMPLE.name} ({args.jobs} run(s) at once, {args.np} rank(s) each):"
     )

@@ -12,9 +12,9 @@ finest level against the coarsest (the baseline in the same process). Resumes wh
 
 from __future__ import annotations
 
-import argparse
 import time
-from pathlib import Path
+
+from _shared import campaign_setup, cfd_parser
 
 from rovhydro.campaign import (
     LocalExecutor,
@@ -24,43 +24,18 @@ from rovhydro.campaign import (
     plan_campaign,
     run_campaign,
 )
-from rovhydro.cfd import RunSpec, StoppingRule, write_vehicle_stl
-from rovhydro.spec import load_vehicle
 from rovhydro.vv import grid_study, read_solutions
-
-REPO = Path(__file__).resolve().parents[1]
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--vehicle", type=Path, default=REPO / "examples" / "sjtu-4500m-model.toml")
-    parser.add_argument("--out", type=Path, default=REPO / "bench-out" / "grid")
+    parser = cfd_parser(__doc__.splitlines()[0], out="grid")
     parser.add_argument("--levels", default="1,2,3")
-    parser.add_argument("--speed", type=float, default=1.0)
-    parser.add_argument(
-        "--member-cells",
-        type=float,
-        default=1.5,
-        help="member-aware refinement, cells across a member (0: off)",
-    )
     parser.add_argument("--quantity", default="X")
-    parser.add_argument("--np", type=int, default=2)
-    parser.add_argument("--max-iterations", type=int, default=400)
     args = parser.parse_args()
 
-    vehicle = load_vehicle(args.vehicle)
-    args.out.mkdir(parents=True, exist_ok=True)
-    stl = write_vehicle_stl(vehicle, args.out / "vehicle.stl")
+    _, stl, template = campaign_setup(args)
     levels = [int(x) for x in args.levels.split(",")]
     runs = build_matrix(["grid"], speeds=[args.speed], grid_levels=levels)
-    template = RunSpec(
-        (1.0, 0.0, 0.0),
-        vehicle.fluid_properties,
-        reference_point_m=tuple(vehicle.r_g),
-        n_procs=args.np,
-        member_cells=args.member_cells or None,
-        stopping=StoppingRule(max_iterations=args.max_iterations),
-    )
     plan = plan_campaign(args.out, stl, runs, template)
     start = time.monotonic()
     progress = run_campaign(plan, LocalExecutor(1, args.np))

@@ -17,23 +17,15 @@ Wall times on a shared machine are inflated by whatever else runs; compare the r
 
 from __future__ import annotations
 
-import argparse
 import re
-import shutil
-import tempfile
-import time
 from pathlib import Path
 
 import trimesh
+from _shared import EXAMPLE, characterize_parser, timed_characterize
 
-from rovhydro.campaign import LocalExecutor
-from rovhydro.characterize import characterize
 from rovhydro.geometry import build_surface, components_from_spec, starter_vehicle_toml
 from rovhydro.spec import CoefficientSet, load_vehicle
 
-ROOT = Path(__file__).resolve().parents[1]
-EXAMPLE = ROOT / "examples" / "sjtu-4500m-model.toml"
-TABLE6 = ROOT / "examples" / "data" / "seed001_table6.csv"
 SHOWN = ("Xu|u|", "Yv|v|", "Zw|w|", "Kp|p|", "Mq|q|", "Nr|r|")
 
 
@@ -64,32 +56,24 @@ def imported_vehicle(folder: Path) -> Path:
     return out
 
 
-def _run(vehicle: Path, level: str, out: Path, jobs: int, n_procs: int):
-    if out.exists():
-        shutil.rmtree(out)  # a clean folder: nothing reused
-    started = time.perf_counter()
-    result = characterize(
-        vehicle, out, level, experiment_csv=TABLE6, executor=LocalExecutor(jobs, n_procs)
-    )
-    return result, time.perf_counter() - started
-
-
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=Path(tempfile.gettempdir()) / "bench-cad")
-    parser.add_argument("--fidelity", default="quick")
-    parser.add_argument("--jobs", type=int, default=1, help="CFD runs at once")
-    parser.add_argument("--np", type=int, default=2, help="MPI ranks per CFD run")
+    parser = characterize_parser(__doc__.splitlines()[0], "bench-cad")
     parser.add_argument("--baseline", choices=("parametric", "estimate"), default="parametric")
     args = parser.parse_args()
     vehicle = imported_vehicle(args.out / "cad")
     if args.baseline == "parametric":
-        _, base_s = _run(EXAMPLE, args.fidelity, args.out / "baseline", args.jobs, args.np)
+        _, base_s = timed_characterize(
+            EXAMPLE, args.fidelity, args.out / "baseline", args.jobs, args.np
+        )
         label = f"parametric {args.fidelity}"
     else:
-        _, base_s = _run(vehicle, "estimate", args.out / "baseline", args.jobs, args.np)
+        _, base_s = timed_characterize(
+            vehicle, "estimate", args.out / "baseline", args.jobs, args.np
+        )
         label = "imported estimate"
-    result, cad_s = _run(vehicle, args.fidelity, args.out / "imported", args.jobs, args.np)
+    result, cad_s = timed_characterize(
+        vehicle, args.fidelity, args.out / "imported", args.jobs, args.np
+    )
     for r in result.records:
         print(f"  {r.name:<15} {r.wall_s:8.1f} s")
     base = CoefficientSet.read_json(args.out / "baseline" / "coefficients.json")

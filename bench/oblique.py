@@ -20,12 +20,11 @@ ranks, ≤ 400 iterations → ~1 min a run, 12 runs.
 
 from __future__ import annotations
 
-import argparse
 import time
-from pathlib import Path
 
 import numpy as np
 import trimesh
+from _shared import campaign_setup, cfd_parser
 
 from rovhydro.campaign import (
     LocalExecutor,
@@ -36,47 +35,23 @@ from rovhydro.campaign import (
     records_force_table,
     run_campaign,
 )
-from rovhydro.cfd import RunSpec, StoppingRule, mesh_level, write_vehicle_stl
+from rovhydro.cfd import mesh_level
 from rovhydro.geometry import surface_is_symmetric
 from rovhydro.identify import fit_drift_fourier, subtract_ideal_fluid, write_force_table
 from rovhydro.identify.plots import plot_fit
-from rovhydro.spec import load_vehicle
-
-REPO = Path(__file__).resolve().parents[1]
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--vehicle", type=Path, default=REPO / "examples" / "sjtu-4500m-model.toml")
-    parser.add_argument("--out", type=Path, default=REPO / "bench-out" / "oblique")
+    parser = cfd_parser(__doc__.splitlines()[0], out="oblique")
     parser.add_argument("--mesh", default="coarse")
-    parser.add_argument("--speed", type=float, default=1.0)
-    parser.add_argument(
-        "--member-cells",
-        type=float,
-        default=1.5,
-        help="member-aware refinement, cells across a member (0: off)",
-    )
     parser.add_argument("--step", type=float, default=30.0, help="drift-angle step [deg]")
     parser.add_argument("--jobs", type=int, default=1)
-    parser.add_argument("--np", type=int, default=2)
-    parser.add_argument("--max-iterations", type=int, default=400)
     args = parser.parse_args()
 
-    vehicle = load_vehicle(args.vehicle)
-    args.out.mkdir(parents=True, exist_ok=True)
-    stl = write_vehicle_stl(vehicle, args.out / "vehicle.stl")
+    vehicle, stl, template = campaign_setup(args)
     angles = np.arange(-180.0, 180.0 + 1e-9, args.step)
     runs = build_matrix(
         ["oblique-h"], speeds=[args.speed], angles_deg=angles, mesh_level=mesh_level(args.mesh)
-    )
-    template = RunSpec(
-        (1.0, 0.0, 0.0),
-        vehicle.fluid_properties,
-        reference_point_m=tuple(vehicle.r_g),
-        n_procs=args.np,
-        member_cells=args.member_cells or None,
-        stopping=StoppingRule(max_iterations=args.max_iterations),
     )
     plan = plan_campaign(args.out, stl, runs, template, mirror=False)
     surface = trimesh.load(stl, force="mesh")
