@@ -12,41 +12,18 @@ the `estimate` fidelity (no CFD).
 
 from __future__ import annotations
 
-import argparse
 import json
-import shutil
-import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
+from _shared import EXAMPLE, TABLE6, characterize_parser, timed_characterize
 
-from rovhydro.campaign import LocalExecutor
-from rovhydro.characterize import characterize
 from rovhydro.identify import directional_from_table
 from rovhydro.spec import read_force_table
 
-ROOT = Path(__file__).resolve().parents[1]
-EXAMPLE = ROOT / "examples" / "sjtu-4500m-model.toml"
-TABLE6 = ROOT / "examples" / "data" / "seed001_table6.csv"
-
-
-def _run(level: str, out: Path, jobs: int, n_procs: int):
-    if out.exists():
-        shutil.rmtree(out)  # a clean folder: nothing reused
-    started = time.perf_counter()
-    result = characterize(
-        EXAMPLE, out, level, experiment_csv=TABLE6, executor=LocalExecutor(jobs, n_procs)
-    )
-    return result, time.perf_counter() - started
-
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=Path(tempfile.gettempdir()) / "bench-char")
-    parser.add_argument("--fidelity", default="quick")
-    parser.add_argument("--jobs", type=int, default=1, help="CFD runs at once")
-    parser.add_argument("--np", type=int, default=2, help="MPI ranks per CFD run")
+    parser = characterize_parser(__doc__.splitlines()[0], "bench-char")
     parser.add_argument(
         "--from", dest="done", type=Path, default=None, help="a finished characterize folder"
     )
@@ -56,8 +33,12 @@ def main() -> None:
         print(f"from {args.done} (not re-run):")
         accuracy(report["summary"]["comparison"], args.done)
         return
-    baseline, baseline_s = _run("estimate", args.out / "estimate", args.jobs, args.np)
-    result, total_s = _run(args.fidelity, args.out / args.fidelity, args.jobs, args.np)
+    baseline, baseline_s = timed_characterize(
+        EXAMPLE, "estimate", args.out / "estimate", args.jobs, args.np
+    )
+    result, total_s = timed_characterize(
+        EXAMPLE, args.fidelity, args.out / args.fidelity, args.jobs, args.np
+    )
     print(
         f"\n{args.fidelity} on {EXAMPLE.name} ({args.jobs} run(s) at once, {args.np} rank(s) each):"
     )
