@@ -75,13 +75,16 @@ def test_each_case_has_a_method_and_transient_needs_a_shedding_frequency():
         bluff_method("square-bar", "les")
 
 
+@pytest.mark.slow
 def test_validate_bluff_square_bar_sheds_vortices_in_urans(tmp_path, openfoam):
-    """URANS of the square bar on mesh level 0: the wake sheds (the lift oscillates, which a
-    steady wake cannot) and the time-mean C_D is within 15 % of Lyn et al. 1995's 2.1."""
+    """URANS of the square bar on its default mesh (level 2, 19 k cells, 22 cells across the
+    bar; ~5 min on one core): the wake sheds (the lift oscillates, which a steady wake
+    cannot) and the time-mean C_D is within 15 % of Lyn et al. 1995's 2.1 (issue 12). Level 1
+    is not enough: its 16 cells across kept a steady wake for 14 periods (C_L σ 0.07,
+    C_D 1.47, measured), so the small mesh of this test is the default one."""
     out = tmp_path / "bar.json"
     result = CliRunner().invoke(
-        app,
-        ["validate", "bluff", "--case", "square-bar", "--mesh", "0", "--json", str(out)],
+        app, ["validate", "bluff", "--case", "square-bar", "--mesh", "2", "--json", str(out)]
     )
     assert result.exit_code == 0, result.output
     data = json.loads(out.read_text())

@@ -56,6 +56,7 @@ STEPS_PER_PERIOD = 100  # URANS: Δt = T_shedding / 100
 PERIODS = 14  # URANS run length in shedding periods (the shedding grows over the first ~6)
 AVERAGE_PERIODS = 6  # URANS: C_D is the mean over the last 6 periods
 PERIODIC_TOLERANCE = 0.02  # URANS: halves of the averaging window agree within 2 %
+SHEDDING_CL_STD = 0.3  # URANS of a 2-D bar: below this lift std the wake did not shed
 CROSS_FLOW = 0.01  # v/u of the 2-D runs: a 0.6° skew that lets the wake break symmetry
 BLUFF_MEMBER_CELLS = 2.0  # the plate's 5 mm edge is at least 2 surface cells thick
 
@@ -282,6 +283,11 @@ def run_bluff(
     status, message, averaged = result.status.value, result.message, None
     if chosen == "transient" and result.status.has_forces and result.history is not None:
         status, message, averaged = _stationary_shedding(result.history, along, status, message)
+        if cl_std is not None and cl_std < SHEDDING_CL_STD:
+            message += (
+                f"; no shedding: the wake stayed steady (C_L std {cl_std:.2f} < "
+                f"{SHEDDING_CL_STD}), too few cells across the bar"
+            )
     return BluffResult(
         case=name,
         reynolds=case.reynolds,
