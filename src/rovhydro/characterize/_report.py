@@ -279,6 +279,7 @@ def _uncertainty_rows(out_dir: Path, experiment: ForceTable | None) -> tuple[lis
                 "grid": u["grid"],
                 "iterative": u["iterative"],
                 "rescaling": u["rescaling"],
+                "model": u.get("model"),
                 "tank": tank,
                 "inside": "—" if ok is None else ("yes" if ok else "no"),
                 "grid_convergence": u.get("grid_convergence", "monotonic-convergence"),
@@ -286,10 +287,16 @@ def _uncertainty_rows(out_dir: Path, experiment: ForceTable | None) -> tuple[lis
         )
     resc = data.get("rescaling")
     note = (
-        "ci95_total = value ± √(regression² + grid² + iterative² + rescaling²), 95 % "
+        "ci95_total = value ± √(regression² + grid² + iterative² + rescaling² + model²), 95 % "
         "half-widths in N·s²/m²: grid = ITTC U_G of that direction's three-level study (none "
         "when it does not converge monotonically), iterative = 2σ over the averaging window, "
-        "rescaling = the second-speed misfit of F = k·U²"
+        "model = the steady method's model-form error on the bluff validation set "
+        + (
+            f"(±{100 * data['model_form']['relative']:.1f} %: {data['model_form']['source']}), "
+            if data.get("model_form")
+            else "(none), "
+        )
+        + "rescaling = the second-speed misfit of F = k·U²"
         + (
             f" ({resc['direction']} at {resc['speeds_m_s'][1]:g} m/s: {100 * resc['residual']:.1f} %)"
             if resc
