@@ -36,7 +36,7 @@ from ._coupling import (
 )
 from ._energy import IdentifyWarning, energy_feeding_terms
 from ._ideal import ideal_fluid_load, subtract_ideal_fluid
-from ._leastsq import FitResult, least_squares
+from ._leastsq import FitResult, LinearFit, least_squares, linear_fit
 from ._models import (
     AXIS_FORCE,
     drift_scale,
@@ -91,6 +91,7 @@ __all__ = [
     "CROSS_FLOW_MOMENTS",
     "FORCE_COLUMNS",
     "FitResult",
+    "LinearFit",
     "IdentifyWarning",
     "ForceTable",
     "IDEAL_FLUID_SOURCES",
@@ -122,6 +123,7 @@ __all__ = [
     "ideal_fluid_load",
     "identify_vehicle",
     "least_squares",
+    "linear_fit",
     "linear_derivatives",
     "oblique_mask",
     "prime_scale",

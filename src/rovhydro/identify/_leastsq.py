@@ -62,33 +62,63 @@ class FitResult:
         return CoefficientSet.of((*self.coefficients, *self.unresolved))
 
 
-def least_squares(
+@dataclass(frozen=True)
+class LinearFit:
+    """A least-squares fit y ≈ A·θ without coefficient names (any regression, any units).
+
+    ``values`` (k,) θ̂, ``covariance`` (k, k) s²(AᵀA)⁻¹ (NaN when n = k), ``std_error`` and
+    ``ci95`` (k,) the standard errors and t-based 95 % intervals (None when n = k),
+    ``r_squared`` as in :func:`least_squares`, ``dof`` = n − k, ``residuals`` (n,) y − Aθ̂ of
+    the unweighted rows.
+    """
+
+    values: np.ndarray
+    covariance: np.ndarray
+    std_error: tuple[float | None, ...]
+    ci95: tuple[tuple[float, float] | None, ...]
+    r_squared: float
+    dof: int
+    residuals: np.ndarray
+
+    def prediction_ci95(self, design: np.ndarray) -> np.ndarray | None:
+        """(m, 2) 95 % interval of the fitted mean A·θ̂ at the rows of ``design`` (t-based,
+        √(a Cov aᵀ)); None when n = k."""
+        from scipy import stats
+
+        if self.dof <= 0:
+            return None
+        a = np.atleast_2d(np.asarray(design, dtype=float))
+        centre = a @ self.values
+        half = float(stats.t.ppf(0.975, self.dof)) * np.sqrt(
+            np.einsum("ij,jk,ik->i", a, self.covariance, a)
+        )
+        return np.column_stack([centre - half, centre + half])
+
+
+def linear_fit(
     design: np.ndarray,
     observed: np.ndarray,
-    names: Sequence[str],
-    source: str,
+    what: str,
     weights: np.ndarray | None = None,
-) -> tuple[tuple[Coefficient, ...], np.ndarray, float]:
-    """Fit ``observed`` ≈ ``design`` · θ; return coefficients, covariance and R².
+) -> LinearFit:
+    """Fit ``observed`` ≈ ``design`` · θ by (weighted) least squares with 95 % intervals.
+
+    The one least-squares routine of rovhydro: :func:`least_squares` names its result as
+    hydrodynamic coefficients; other fits (e.g. a power law in log space, rovhydro.study) use
+    it directly. ``what`` names the fitted terms in error messages.
 
     Parameters
     ----------
-    design : (n, k) regressor values [SI]; column j belongs to ``names[j]``.
-    observed : (n,) observations [N, N·m or -].
-    names : coefficient names (the grammar of :func:`rovhydro.spec.parse_name`).
-    source : provenance written into every :class:`~rovhydro.spec.Coefficient`.
+    design : (n, k) regressor values [any units].
+    observed : (n,) observations.
+    what : the terms fitted, for messages (e.g. ``"Xu|u|, Xuu"``).
     weights : (n,) positive row weights 1/σ² (None: ordinary least squares).
-
-    Returns
-    -------
-    coefficients, covariance (k, k), r_squared. R² is centred (about the mean) when the design
-    has a constant column and uncentred (about zero) otherwise, as for regression through the
-    origin. With n = k the fit is exact and standard errors and intervals are ``None``.
     """
     from scipy import stats
 
     a = np.asarray(design, dtype=float)
     y = np.asarray(observed, dtype=float)
+    y_raw, a_raw = y, a
     has_constant = bool(a.size) and bool(
         np.any(np.all(np.isclose(a, a[:1]), axis=0) & np.any(a != 0, axis=0))
     )
@@ -96,9 +126,7 @@ def least_squares(
     if weights is not None:
         w = np.asarray(weights, dtype=float)
         if w.shape != y.shape or not np.all(np.isfinite(w) & (w > 0)):
-            raise ValueError(
-                f"{', '.join(names)}: weights must be positive and finite, one per row"
-            )
+            raise ValueError(f"{what}: weights must be positive and finite, one per row")
         y_mean = float(np.sum(w * y) / np.sum(w))
         root = np.sqrt(w)
         a, y = a * root[:, None], y * root  # WLS = OLS on the rows scaled by √w
@@ -107,18 +135,18 @@ def least_squares(
     n, k = a.shape
     if n < k:
         raise ValueError(
-            f"{', '.join(names)}: {n} usable rows for {k} coefficients; a fit needs at least as "
+            f"{what}: {n} usable rows for {k} coefficients; a fit needs at least as "
             "many rows (with that force measured) as coefficients"
         )
     if not (np.all(np.isfinite(a)) and np.all(np.isfinite(y))):
         raise ValueError(
-            f"{', '.join(names)}: the regressors or observations are not finite (velocities "
+            f"{what}: the regressors or observations are not finite (velocities "
             "or forces too large, or NaN); check the force and velocity columns"
         )
     rank = np.linalg.matrix_rank(a)
     if rank < k:
         raise ValueError(
-            f"{', '.join(names)}: the regressors are linearly dependent over the {n} rows (rank "
+            f"{what}: the regressors are linearly dependent over the {n} rows (rank "
             f"{rank} < {k}); e.g. u|u| and u² cannot be separated with one sign of u — add runs "
             "in both directions or fit fewer coefficients"
         )
@@ -143,12 +171,48 @@ def least_squares(
     spread = [x for x in (*theta, r_squared, *(e for e in errors if e is not None))]
     if not np.all(np.isfinite(spread)):
         raise ValueError(
-            f"{', '.join(names)}: the fit overflows floating-point arithmetic (observations up "
+            f"{what}: the fit overflows floating-point arithmetic (observations up "
             f"to {np.abs(observed).max():.3g}, regressors up to {np.abs(design).max():.3g}); "
             "check the force and velocity columns for wrong units or typed values"
         )
+    return LinearFit(
+        np.asarray(theta, dtype=float),
+        covariance,
+        tuple(errors),
+        tuple(ci),
+        r_squared,
+        dof,
+        y_raw - a_raw @ theta,
+    )
+
+
+def least_squares(
+    design: np.ndarray,
+    observed: np.ndarray,
+    names: Sequence[str],
+    source: str,
+    weights: np.ndarray | None = None,
+) -> tuple[tuple[Coefficient, ...], np.ndarray, float]:
+    """Fit ``observed`` ≈ ``design`` · θ; return coefficients, covariance and R².
+
+    Parameters
+    ----------
+    design : (n, k) regressor values [SI]; column j belongs to ``names[j]``.
+    observed : (n,) observations [N, N·m or -].
+    names : coefficient names (the grammar of :func:`rovhydro.spec.parse_name`).
+    source : provenance written into every :class:`~rovhydro.spec.Coefficient`.
+    weights : (n,) positive row weights 1/σ² (None: ordinary least squares).
+
+    Returns
+    -------
+    coefficients, covariance (k, k), r_squared. R² is centred (about the mean) when the design
+    has a constant column and uncentred (about zero) otherwise, as for regression through the
+    origin. With n = k the fit is exact and standard errors and intervals are ``None``
+    (:func:`linear_fit` does the arithmetic).
+    """
+    fit = linear_fit(design, observed, ", ".join(names), weights)
     coefficients = tuple(
         Coefficient(name, float(v), std_error=e, ci95=c, source=source)
-        for name, v, e, c in zip(names, theta, errors, ci, strict=True)
+        for name, v, e, c in zip(names, fit.values, fit.std_error, fit.ci95, strict=True)
     )
-    return coefficients, covariance, r_squared
+    return coefficients, fit.covariance, fit.r_squared

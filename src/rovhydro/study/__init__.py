@@ -1,9 +1,42 @@
 """rovhydro.study — the seed papers' parametric studies, run through the campaign store.
 
 Depends on: spec, geometry, cfd, campaign (each study builds vehicles or surfaces, runs them as
-captive CFD runs in a resumable campaign, and tabulates the loads against the paper's table).
+captive CFD runs in a resumable campaign, and tabulates the loads against the paper's table),
+empirical (seed 001 Table 7, its fit and Eq. 16), identify (the one least-squares routine).
 """
 
 from __future__ import annotations
 
-__all__: list[str] = []
+from ._dimensions import (
+    CSV_COLUMNS,
+    DEFAULT_SCALES,
+    DIMENSIONS,
+    DimensionStudy,
+    PowerLawFit,
+    ScaleRow,
+    case_surface,
+    fit_power_law,
+    parse_dimensions,
+    parse_scales,
+    run_dimension_study,
+    stretch_surface,
+    study_csv,
+    write_dimension_study,
+)
+
+__all__: list[str] = [
+    "CSV_COLUMNS",
+    "DEFAULT_SCALES",
+    "DIMENSIONS",
+    "DimensionStudy",
+    "PowerLawFit",
+    "ScaleRow",
+    "case_surface",
+    "fit_power_law",
+    "parse_dimensions",
+    "parse_scales",
+    "run_dimension_study",
+    "stretch_surface",
+    "study_csv",
+    "write_dimension_study",
+]

@@ -1,0 +1,214 @@
+"""``rovhydro study dimensions``: drag coefficient against one principal dimension (seed 001
+§5.3, Table 7, Fig. 11, Eq. 16) over cached, resumable CFD runs."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from ._common import (
+    DensityOption,
+    FluidKindOption,
+    SalinityOption,
+    TemperatureOption,
+    ViscosityOption,
+    console,
+    fluid_from_options,
+    friendly_errors,
+)
+
+
+def dimensions(
+    vehicle_toml: Annotated[Path, typer.Argument(help="Vehicle TOML with a \\[geometry] section.")],
+    vary: Annotated[
+        str,
+        typer.Option(
+            "--vary", help="length | breadth | height (body x, y, z), or several comma-separated."
+        ),
+    ],
+    out: Annotated[
+        Path,
+        typer.Option(
+            "--out",
+            help="Study folder: study.csv, fit.json, study.png, campaign/ (resumed; earlier "
+            "sweeps with the same settings are included).",
+        ),
+    ],
+    scales: Annotated[
+        str, typer.Option("--scales", help="Ratios to the vehicle's size, comma-separated.")
+    ] = "0.7,0.85,1.0,1.15,1.3",
+    case: Annotated[
+        int,
+        typer.Option(
+            "--case", help="Seed 001 §5.2 surface: 0 full, 1 no cuboids, 2 no cylinders, 3 both."
+        ),
+    ] = 3,
+    speed: Annotated[float, typer.Option("--speed", help="Run speed \\[m/s].")] = 1.0,
+    direction: Annotated[
+        str, typer.Option("--direction", help="Run direction ±x ±y ±z (+x: u > 0).")
+    ] = "+x",
+    mesh: Annotated[
+        str, typer.Option("--mesh", help="Mesh level 0…5 or coarse/medium/fine.")
+    ] = "coarse",
+    domain: Annotated[
+        str,
+        typer.Option("--domain", help="seed001, seed002 or UP,DOWN,WIDTH,HEIGHT in body lengths."),
+    ] = "seed001",
+    layers: Annotated[int | None, typer.Option("--layers", help="Prism layers.")] = None,
+    member_cells: Annotated[
+        float | None,
+        typer.Option("--member-cells", help="Refine each surface kind to ≥ N cells across."),
+    ] = None,
+    max_iterations: Annotated[int, typer.Option("--max-iterations")] = 400,
+    window: Annotated[int, typer.Option("--window", help="Averaging window \\[it].")] = 50,
+    tolerance: Annotated[float, typer.Option("--tolerance", help="Stopping rule.")] = 0.01,
+    np_: Annotated[int, typer.Option("--np", help="MPI ranks per run.")] = 1,
+    timeout_s: Annotated[float | None, typer.Option("--timeout-s")] = None,
+    poll_s: Annotated[float, typer.Option("--poll-s")] = 1.0,
+    progress: Annotated[bool, typer.Option("--progress/--no-progress")] = True,
+    fluid: FluidKindOption = None,
+    temperature_c: TemperatureOption = None,
+    salinity_g_kg: SalinityOption = None,
+    rho: DensityOption = None,
+    nu: ViscosityOption = None,
+) -> None:
+    """Stretch the surface along one body axis per scale, run each through the campaign store,
+    and fit C_D = c0·(L/L0)^a·(B/B0)^b·(H/H0)^c beside seed 001 Table 7 and Eq. 16."""
+    from rovhydro.campaign import LocalExecutor
+    from rovhydro.cfd import RunSpec, StoppingRule, domain_from_text, mesh_level
+    from rovhydro.geometry import CASE_REMOVES
+    from rovhydro.spec import direction_vector, load_vehicle
+    from rovhydro.study import (
+        parse_dimensions,
+        parse_scales,
+        run_dimension_study,
+        write_dimension_study,
+    )
+
+    dims = parse_dimensions(vary)
+    ratios = parse_scales(scales)
+    if case not in CASE_REMOVES:
+        raise ValueError(f"--case {case}: give 0 (full), 1 (no cuboids), 2 (no cylinders) or 3")
+    try:
+        direction_vector(direction)
+    except ValueError:
+        raise ValueError(f"--direction {direction!r}: use one of +x -x +y -y +z -z") from None
+    box = domain_from_text(domain)
+    vehicle = load_vehicle(vehicle_toml)
+    water = fluid_from_options(
+        fluid, temperature_c, salinity_g_kg, rho, nu, default=vehicle.fluid_properties
+    )
+    template = RunSpec(
+        (1.0, 0.0, 0.0),
+        water,
+        reference_point_m=tuple(vehicle.r_g),
+        mesh_level=mesh_level(mesh),
+        domain=box,
+        n_layers=layers,
+        n_procs=np_,
+        stopping=StoppingRule(tolerance, window, max_iterations),
+        member_cells=member_cells,
+    )
+    with _ScaleBar(progress) as bar:
+        study = run_dimension_study(
+            vehicle,
+            template,
+            out,
+            dims,
+            ratios,
+            case=case,
+            direction=direction,
+            speed_m_s=speed,
+            executor=LocalExecutor(1, np_),
+            timeout_s=timeout_s,
+            poll_s=poll_s,
+            progress=bar,
+        )
+    paths = write_dimension_study(study, out)
+    for line in _table(study):
+        console.print(line, highlight=False, markup=False)
+    if study.fit is not None:
+        fit = study.fit
+        console.print(f"fit: {fit.formula()} ({fit.n} points)", highlight=False, markup=False)
+        for d, e in fit.exponents.items():
+            ci = fit.exponent_ci95[d]
+            interval = "no interval (exact fit)" if ci is None else f"[{ci[0]:+.3f}, {ci[1]:+.3f}]"
+            console.print(f"  exponent of {d}: {e:+.3f}, 95 % {interval}", highlight=False)
+    else:
+        console.print(f"[yellow]no fit:[/] {study.fit_error}", highlight=False)
+    for line in study.trend_lines():
+        console.print(line, highlight=False, markup=False)
+    for note in study.notes:
+        console.print(f"[yellow]warning:[/] {note}", highlight=False)
+    console.print(
+        f"{study.new_runs} CFD runs computed, {study.reused_runs} from the store; wrote "
+        f"{paths['csv']}, {paths['fit']}, {paths['figure']}",
+        highlight=False,
+    )
+
+
+def _table(study) -> list[str]:
+    """The rows printed: scale, extents, area, force, C_D, ours and Table 7 as trends."""
+    head = (
+        f"{'dimension':<9} {'scale':>5} {'L×B×H [m]':>18} {'S [m²]':>7} {'F [N]':>8} "
+        f"{'C_D':>7} {'C_D/C_D1':>8} {'T7/T7_1':>8} {'Eq.16':>6} status"
+    )
+    lines = [
+        "reference area S: silhouette of each stretched surface along the run direction "
+        "(seed 001 Eq. 17; Table 7's area is not stated: compared as a trend)",
+        head,
+    ]
+    for c, r in zip(study.comparison_rows(), study.rows, strict=True):
+
+        def num(v, fmt):
+            return "–" if v is None else format(v, fmt)
+
+        lines.append(
+            f"{r.dimension:<9} {r.scale:>5g} "
+            f"{f'{r.length_m:.3f}×{r.breadth_m:.3f}×{r.height_m:.3f}':>18} "
+            f"{r.reference_area_m2:>7.4f} {num(r.force_n, '8.2f'):>8} {num(r.cd, '7.4f'):>7} "
+            f"{num(c['cd_over_baseline'], '8.3f'):>8} "
+            f"{num(c['table7_cd_over_baseline'], '8.3f'):>8} {c['eq16_cd']:>6.3f} {r.status}"
+        )
+    return lines
+
+
+class _ScaleBar:
+    """A rich progress bar over the scales of the study (each one CFD run or a stored one)."""
+
+    def __init__(self, show: bool) -> None:
+        from rich.progress import (
+            BarColumn,
+            MofNCompleteColumn,
+            Progress,
+            TextColumn,
+            TimeElapsedColumn,
+        )
+
+        self.bar = Progress(
+            TextColumn("[bold]study dimensions"),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TextColumn("{task.fields[last]}"),
+            TimeElapsedColumn(),
+            console=console,
+            disable=not show,
+        )
+        self.task = self.bar.add_task("study", total=None, last="")
+
+    def __enter__(self):
+        self.bar.__enter__()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.bar.__exit__(*exc)
+
+    def __call__(self, done: int, total: int, row) -> None:
+        last = "" if row is None else f"{row.dimension} ×{row.scale:g}: {row.status}"
+        self.bar.update(self.task, completed=done, total=total, last=last)
+
+
+def register(study_app: typer.Typer) -> None:
+    study_app.command("dimensions")(friendly_errors(dimensions))

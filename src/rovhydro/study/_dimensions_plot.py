@@ -1,0 +1,94 @@
+"""The figure of the dimension study (like seed 001 Fig. 11); the only module of it using
+matplotlib."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from rovhydro.empirical import TABLE7_CD, TABLE7_RATIOS, fit_table7
+
+from ._dimensions import TABLE7_KEY, DimensionStudy, eq16_at
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def plot_dimension_study(study: DimensionStudy, path: str | Path) -> Path:
+    """Left: C_D per scale (CFD points, the fitted power law with its 95 % band). Right: the
+    trend C_D/C_D(scale 1) beside seed 001 Table 7, its least-squares fit and Eq. 16."""
+    plt = _pyplot()
+    colours = {"length": "C0", "breadth": "C1", "height": "C2"}
+    table_fit = fit_table7()
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11.5, 4.6))
+    all_scales = [r.scale for r in study.rows] + list(TABLE7_RATIOS)
+    grid = np.linspace(min(all_scales), max(all_scales), 121)
+    for d in study.dimensions:
+        rows = sorted((r for r in study.rows if r.dimension == d), key=lambda r: r.scale)
+        ok = [r for r in rows if r.cd is not None]
+        c = colours[d]
+        left.plot([r.scale for r in ok], [r.cd for r in ok], "o", color=c, label=f"CFD, {d}")
+        failed = [r.scale for r in rows if r.cd is None]
+        if failed:
+            left.plot(failed, [np.nan] * len(failed), "x", color=c)
+        ratios = [study.ratio_to_baseline(r) for r in ok]
+        right.plot([r.scale for r in ok], ratios, "o", color=c, label=f"CFD, {d}")
+        key = TABLE7_KEY[d]
+        right.plot(
+            TABLE7_RATIOS,
+            np.asarray(TABLE7_CD[key]) / TABLE7_CD[key][3],
+            "s",
+            mfc="none",
+            color=c,
+            label=f"seed 001 Table 7, {key}",
+        )
+        exponent = table_fit.exponents["LBH".index(key)]
+        right.plot(grid, grid**exponent, ":", color=c, lw=1)
+        right.plot(
+            grid,
+            [eq16_at(d, s) / eq16_at(d, 1.0) for s in grid],
+            "-.",
+            color=c,
+            lw=0.8,
+            alpha=0.7,
+        )
+        if study.fit is not None and d in study.fit.exponents:
+            fitted = [study.fit.drag_coefficient(**{d: s}) for s in grid]
+            left.plot(grid, fitted, "-", color=c, lw=1.2)
+            band = study.fit.band(d, grid)
+            if band is not None:
+                left.fill_between(grid, band[:, 0], band[:, 1], color=c, alpha=0.15, lw=0)
+            right.plot(grid, np.asarray(fitted) / study.fit.c0, "-", color=c, lw=1.2)
+    formula = study.fit.formula() if study.fit is not None else "no fit"
+    left.set_title(f"C_D on the frontal area of each surface\n{formula}", fontsize=9)
+    left.set_xlabel("scale of the dimension [-]")
+    left.set_ylabel("C_D = F/(½ρSU²) [-]")
+    left.grid(alpha=0.3)
+    left.legend(fontsize=8)
+    right.set_title(
+        "trend C_D/C_D(1): CFD (points, — fit), Table 7 (squares, ··· its fit),\n"
+        "Eq. 16 (-·-, X = L/L0, Y = H/H0)",
+        fontsize=9,
+    )
+    right.set_xlabel("scale of the dimension [-]")
+    right.set_ylabel("C_D / C_D(scale 1) [-]")
+    right.grid(alpha=0.3)
+    right.legend(fontsize=7, ncol=2)
+    s = study.settings
+    fig.suptitle(
+        f"{s['vehicle']}: case {s['case']}, {s['direction']} at {s['speed_m_s']:g} m/s, "
+        f"mesh level {s['run_settings']['mesh_level']} (seed 001 §5.3, Fig. 11)",
+        fontsize=10,
+    )
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
