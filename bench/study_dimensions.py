@@ -11,7 +11,8 @@ computed one (the baseline, in the same process). The figure is ``OUT/study.png`
 Wall times are measured on a shared machine (other OpenFOAM jobs hold cores): they include
 waiting for a core.
 
-    nice -n 10 python bench/study_dimensions.py [--out bench-out/study-dimensions] [--mesh 1]
+    nice -n 10 python bench/study_dimensions.py [--out bench-out/study-dimensions] [--mesh 1] [--member-cells 0]
+        [--max-iterations 250]
 """
 
 from __future__ import annotations
@@ -65,12 +66,20 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--out", type=Path, default=REPO / "bench-out" / "study-dimensions")
     parser.add_argument("--mesh", default="1")
-    parser.add_argument("--extra", nargs="*", default=[], help="more `study dimensions` flags")
+    parser.add_argument(
+        "--member-cells",
+        default="0",
+        help="surface cells across each member (quick uses 1.5; 0: one surface level)",
+    )
+    parser.add_argument("--max-iterations", default="250", help="CFD iteration limit (as quick)")
     args = parser.parse_args()
+    extra = ["--max-iterations", args.max_iterations]
+    if float(args.member_cells) > 0:
+        extra += ["--member-cells", args.member_cells]
     args.out.mkdir(parents=True, exist_ok=True)
-    first, text = _study(args.out, args.mesh, args.extra)
+    first, text = _study(args.out, args.mesh, extra)
     print(text)
-    again, text2 = _study(args.out, args.mesh, args.extra)
+    again, text2 = _study(args.out, args.mesh, extra)
     print(text2.strip().splitlines()[-1])
     print(
         f"wall time: computed study {first:.0f} s (baseline), resumed study {again:.1f} s "

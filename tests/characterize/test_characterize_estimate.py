@@ -190,3 +190,31 @@ def test_stability_json_and_the_report_section(estimate):
     turning = json.loads((out / "maneuvers/turning/metrics.json").read_text())["metrics"]
     assert len(turning["yaw_rate_per_moment"]) == len(turning["yaw_moments_nm"]) == 2
     assert "outside the data" in maneuvers or "assumed" in maneuvers  # flags beside numbers
+
+
+def test_drag_coefficient_against_reynolds_is_the_buildup_coefficient(estimate):
+    # issue 17 item 3: the estimate's forces are the build-up's F = k·U|U|, so its C_D per
+    # motion is −k/(½ρA) at every speed (seed 001 Fig. 16's "nearly constant", exactly)
+    vehicle_toml, out = estimate
+    vehicle = load_vehicle(vehicle_toml)
+    buildup = drag_buildup(
+        members_from_geometry(vehicle.geometry), vehicle.fluid_properties, asymmetric=True
+    )
+    frontal = json.loads((out / "properties.json").read_text())["frontal_area_m2"]
+    rho, nu = vehicle.fluid_properties.rho, vehicle.fluid_properties.nu
+    with (out / "cd_vs_re.csv").open(encoding="utf-8") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 30  # 6 directions × 5 speeds, no rotation runs at this fidelity
+    for r in rows:
+        axis = {"surge": "x", "sway": "y", "heave": "z"}[r["dof"]]
+        # F(±U) = (k ± k_asym)·(±U)|U|: C_D = −(k ± k_asym)/(½ρA) in the ± direction
+        k = buildup[{"x": "Xu|u|", "y": "Yv|v|", "z": "Zw|w|"}[axis]].value
+        k_asym = buildup[{"x": "Xuu", "y": "Yvv", "z": "Zww"}[axis]].value
+        sign = 1.0 if r["direction"][0] == "+" else -1.0
+        expected = -(k + sign * k_asym) / (0.5 * rho * frontal[axis])
+        assert float(r["cd"]) == pytest.approx(expected, rel=1e-4)
+        assert float(r["reynolds"]) == pytest.approx(float(r["speed_m_s"]) * 1.88 / nu, rel=1e-5)
+    report = (out / "report.html").read_text(encoding="utf-8")
+    assert "Drag coefficient against Reynolds number" in report
+    assert report.count("nearly constant (spread 0.0 %") == 6
+    assert "more than the 10 %" not in report

@@ -11,3 +11,49 @@ def plot_vehicle_views(surface, out_dir: Path, title: str) -> list[Path]:
 
     out_dir.mkdir(parents=True, exist_ok=True)
     return plot_views(surface, out_dir, title)
+
+
+def plot_drag_reynolds(points, spreads, path: Path) -> Path:
+    """C_D against Re per motion (seed 001 Fig. 16): translations left, rotations right; a
+    motion whose spread exceeds the limit is drawn with a dashed line and named in red."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ._drag_reynolds import DOF_NAMES, SPREAD_LIMIT
+
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for k, (ax, dofs) in enumerate(zip(axes, (DOF_NAMES[:3], DOF_NAMES[3:]), strict=True)):
+        shown = False
+        for s in spreads:
+            if s.dof not in dofs:
+                continue
+            group = sorted(
+                (p for p in points if p.dof == s.dof and p.direction == s.direction),
+                key=lambda p: p.reynolds,
+            )
+            bad = s.spread is not None and s.spread > SPREAD_LIMIT
+            spread = "–" if s.spread is None else f"{100 * s.spread:.1f} %"
+            ax.plot(
+                [p.reynolds for p in group],
+                [p.cd for p in group],
+                "o--" if bad else "o-",
+                color=f"C{DOF_NAMES.index(s.dof) % 3 + 3 * (s.direction[0] == '-')}",
+                label=f"{s.dof} {s.direction}: spread {spread}" + (" (> 10 %)" if bad else ""),
+            )
+            shown = True
+        ax.set_xscale("log")
+        ax.set_xlabel("Re = U·L/ν" + (" (U = ωR)" if k else ""))
+        ax.set_ylabel("C_D [-]")
+        ax.set_title(("translation: surge, sway, heave", "rotation: roll, pitch, yaw")[k])
+        ax.grid(alpha=0.3, which="both")
+        if shown:
+            ax.legend(fontsize=8)
+        else:
+            ax.text(0.5, 0.5, "no runs", transform=ax.transAxes, ha="center", va="center")
+    fig.suptitle("drag coefficient against Reynolds number (seed 001 Fig. 16)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

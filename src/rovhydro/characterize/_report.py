@@ -16,6 +16,14 @@ from rovhydro.model import ModelFile
 from rovhydro.spec import FORCES, CoefficientSet
 
 from ._compare import compare_with_experiment
+from ._drag_reynolds import (
+    CD_VS_RE_CSV,
+    CD_VS_RE_PNG,
+    motion_spreads,
+    read_cd_vs_re,
+    reference_note,
+    write_drag_reynolds,
+)
 from ._forces import FORCES_CSV
 from ._identification import FITS_JSON
 from ._model import MANEUVERS_DIR, SCENARIOS
@@ -223,6 +231,48 @@ def _stability_section(data, out_dir: Path, png_figure) -> None:
         )
 
 
+def _principal(vehicle, props: dict) -> tuple[list[float], dict[str, float]]:
+    """L, B, H [m] of the vehicle file and the surface's silhouette areas along x, y, z [m²]."""
+    return [vehicle.length_m, vehicle.breadth_m, vehicle.height_m], props["frontal_area_m2"]
+
+
+def _drag_reynolds_section(data, out_dir: Path, vehicle, props: dict, png_figure) -> None:
+    """C_D against Re per motion from ``cd_vs_re.csv`` (seed 001 Fig. 16): the spread of
+    each motion, its figure, and a warning for each spread above 10 %."""
+    path = out_dir / CD_VS_RE_CSV
+    if not path.is_file():
+        return
+    spreads = motion_spreads(read_cd_vs_re(path))
+    for s in spreads:
+        data.drag_reynolds.append(
+            {
+                "dof": s.dof,
+                "direction": s.direction,
+                "n": s.n,
+                "re_min": s.re_min,
+                "re_max": s.re_max,
+                "cd_min": s.cd_min,
+                "cd_max": s.cd_max,
+                "cd_mean": s.cd_mean,
+                "spread_text": "–" if s.spread is None else f"{100 * s.spread:.1f} %",
+                "verdict": s.verdict,
+            }
+        )
+        if s.warning:
+            data.warnings.append(s.warning)
+    dims, frontal = _principal(vehicle, props)
+    data.drag_reynolds_note = (
+        reference_note(dims, frontal)
+        + f" Every pure-axis run of {FORCES_CSV} (grid-study levels left out); the spread is "
+        f"(max − min)/mean of C_D over a motion's runs. One row per run: {CD_VS_RE_CSV}."
+    )
+    if (out_dir / CD_VS_RE_PNG).is_file():
+        data.drag_reynolds_figure = png_figure(
+            out_dir / CD_VS_RE_PNG,
+            "drag coefficient against Reynolds number per motion, as seed 001 Fig. 16",
+        )
+
+
 def _audit_rows(out_dir: Path) -> list[dict]:
     """One row per audited CFD run of ``numerics.json`` (its worst surface kind)."""
     path = out_dir / "numerics.json"
@@ -393,6 +443,7 @@ def build_report_data(
         )
     data.coefficients = _coefficient_rows(coefficients)
     data.vv = _vv_rows(ours)
+    _drag_reynolds_section(data, out_dir, vehicle, props, png_figure)
     _stability_section(data, out_dir, png_figure)
     data.mesh_audits = _audit_rows(out_dir)
     data.uncertainty, data.uncertainty_note = _uncertainty_rows(out_dir, experiment)
@@ -480,7 +531,23 @@ def write_report(
 
     from ._stages import StageOutput
 
+    vehicle = model_file.vehicle()
+    props = json.loads((out_dir / PROPERTIES_JSON).read_text(encoding="utf-8"))
+    dims, frontal = _principal(vehicle, props)
+    fluid = vehicle.fluid_properties
+    drag_files = write_drag_reynolds(
+        out_dir, read_force_table(out_dir / FORCES_CSV), dims, frontal, fluid.rho, fluid.nu
+    )
     data = build_report_data(out_dir, vehicle_name, fidelity, records, experiment_csv, model_file)
     (out_dir / REPORT_HTML).write_text(render_report(data), encoding="utf-8")
     write_summary(out_dir, model_file, fidelity)
-    return StageOutput([REPORT_HTML, SUMMARY_JSON], {"comparison": data.comparison})
+    return StageOutput(
+        [REPORT_HTML, SUMMARY_JSON, *drag_files],
+        {
+            "comparison": data.comparison,
+            "drag_reynolds": [
+                {k: r[k] for k in ("dof", "direction", "n", "spread_text", "verdict")}
+                for r in data.drag_reynolds
+            ],
+        },
+    )

@@ -87,3 +87,8 @@ class ReportData:
     mesh_audits: list[dict[str, Any]] = field(default_factory=list)
     uncertainty: list[dict[str, Any]] = field(default_factory=list)
     uncertainty_note: str = ""
+    # issue 17: drag coefficient against Re per motion (seed 001 Fig. 16): rows dof,
+    # direction, n, re_min, re_max, cd_min, cd_max, cd_mean, spread, verdict; its figure
+    drag_reynolds: list[dict[str, Any]] = field(default_factory=list)
+    drag_reynolds_note: str = ""
+    drag_reynolds_figure: Figure | None = None
