@@ -244,7 +244,8 @@ def fit_power_law(rows: Sequence[ScaleRow]) -> PowerLawFit:
     ratios = {d: every[d] for d in fitted}
     design = np.column_stack([np.ones(len(usable)), *(np.log(ratios[d]) for d in fitted)])
     names = ", ".join(["ln c0", *(f"exponent of {d}" for d in fitted)])
-    fit = linear_fit(design, np.log([r.cd for r in usable]), names)
+    observed = np.log(np.array([float(r.cd or 0.0) for r in usable]))
+    fit = linear_fit(design, observed, names)
     ci0 = fit.ci95[0]
     return PowerLawFit(
         float(math.exp(fit.values[0])),
@@ -533,7 +534,7 @@ def run_dimension_study(
     unit = np.array(direction_vector(direction), dtype=float)
     flow_axis = "xyz"[int(np.argmax(np.abs(unit)))]
     base = case_surface(vehicle, case)
-    centre = tuple(float(c) for c in vehicle.r_g)
+    centre = (float(vehicle.r_g[0]), float(vehicle.r_g[1]), float(vehicle.r_g[2]))
     template = replace(template, reference_point_m=centre)
     settings = _settings(vehicle, template, case, direction, float(speed_m_s))
     out.mkdir(parents=True, exist_ok=True)
