@@ -153,3 +153,30 @@ def test_parsing():
     for bad in ("a,b", "", "0,1", "-1", "50"):
         with pytest.raises(ValueError, match="--scales"):
             parse_scales(bad)
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--vary", "width"], "--vary 'width': use length, breadth or height"),
+        (["--vary", "length", "--scales", "0,1"], "--scales '0,1'"),
+        (["--vary", "length", "--case", "7"], "--case 7: give 0 (full)"),
+        (["--vary", "length", "--direction", "+w"], "--direction '+w'"),
+        (["--vary", "length", "--mesh", "ultra"], "mesh level 'ultra'"),
+        (["--vary", "length", "--speed", "-1"], "--speed -1.0: give a speed > 0"),
+    ],
+)
+def test_bad_arguments_exit_2_with_one_line_and_run_nothing(tmp_path, args, message):
+    from typer.testing import CliRunner
+
+    from rovhydro.cli import app
+
+    vehicle = REPO / "examples" / "sjtu-4500m-model.toml"
+    out = tmp_path / "study"
+    result = CliRunner().invoke(
+        app, ["study", "dimensions", str(vehicle), *args, "--out", str(out), "--no-progress"]
+    )
+    assert result.exit_code == 2, result.output
+    assert message in " ".join(result.output.split())
+    assert "Traceback" not in result.output
+    assert not out.exists()  # nothing planned, nothing run

@@ -198,14 +198,19 @@ class _ScaleBar:
         )
         self.task = self.bar.add_task("study", total=None, last="")
 
+        self.started = False
+
     def __enter__(self):
-        self.bar.__enter__()
-        return self
+        return self  # the bar starts with the first scale (bad input errors without it)
 
     def __exit__(self, *exc) -> None:
-        self.bar.__exit__(*exc)
+        if self.started:
+            self.bar.__exit__(*exc)
 
     def __call__(self, done: int, total: int, row) -> None:
+        if not self.started:
+            self.bar.__enter__()
+            self.started = True
         last = "" if row is None else f"{row.dimension} ×{row.scale:g}: {row.status}"
         self.bar.update(self.task, completed=done, total=total, last=last)
 
