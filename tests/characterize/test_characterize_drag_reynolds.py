@@ -127,3 +127,24 @@ def test_csv_round_trip_and_figure(tmp_path):
     oblique = table.select(np.array([len(table) - 1]))
     assert write_drag_reynolds(tmp_path, oblique, DIMS, FRONTAL, RHO, NU) == []
     assert not (tmp_path / "cd_vs_re.csv").exists()
+
+
+def test_seed001_table6_checks_its_own_fig16_claim():
+    # the towing-tank rows of seed 001 Table 6: F/U² per motion, computed by hand here
+    from pathlib import Path
+
+    from rovhydro.identify import read_force_table
+
+    table = read_force_table(Path(__file__).parents[2] / "examples/data/seed001_table6.csv")
+    tank = table.select(np.asarray(table.source) == "experiment")
+    points = drag_points(tank, drag_references(DIMS, FRONTAL), DIMS[0], RHO, NU)
+    spreads = {(s.dof, s.direction): s for s in motion_spreads(points)}
+    backward = [41 / 0.2**2, 119 / 0.4**2, 171 / 0.6**2, 304 / 0.8**2, 475 / 1.0**2]
+    by_hand = (max(backward) - min(backward)) / np.mean(backward)
+    assert spreads[("surge", "-u")].spread == pytest.approx(by_hand, rel=1e-9)  # 86 %
+    assert spreads[("surge", "-u")].warning is not None  # C_D not constant below 0.6 m/s
+    right = [43 / 0.2**2, 168 / 0.4**2, 383 / 0.6**2, 703 / 0.8**2, 1103 / 1.0**2]
+    assert spreads[("sway", "+v")].spread == pytest.approx(
+        (max(right) - min(right)) / np.mean(right), rel=1e-9
+    )
+    assert spreads[("sway", "+v")].warning is None  # 4.9 %: nearly constant, as Fig. 16
