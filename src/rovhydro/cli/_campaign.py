@@ -24,6 +24,7 @@ from ._common import (
     fluid_from_options,
     friendly_errors,
 )
+from ._progress import progress_bar
 
 campaign_app = typer.Typer(
     help="CFD campaigns: test matrices, a crash-safe store, Dask.", no_args_is_help=True
@@ -192,10 +193,9 @@ def run(
     water = fluid_from_options(
         fluid, temperature_c, salinity_g_kg, rho, nu, default=vehicle.fluid_properties
     )
-    template = RunSpec(
-        (1.0, 0.0, 0.0),
+    template = RunSpec.vehicle_template(
+        vehicle,
         water,
-        reference_point_m=tuple(vehicle.r_g),
         turbulence_model=turbulence,
         wall_treatment=WallTreatment(wall),
         domain=box,
@@ -249,29 +249,11 @@ def run(
 
 def _run_with_progress(plan, executor, retry_failed: bool, show: bool, run_campaign):
     """Run the campaign under a rich progress bar: done / failed / remaining and an ETA."""
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TextColumn,
-        TimeElapsedColumn,
-        TimeRemainingColumn,
-    )
-
-    bar = Progress(
-        TextColumn("[bold]campaign"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TextColumn(
-            "done {task.fields[done]} · failed {task.fields[failed]} · "
-            "remaining {task.fields[remaining]} · running "
-            "{task.fields[running]}"
-        ),
-        TimeElapsedColumn(),
-        TextColumn("ETA"),
-        TimeRemainingColumn(),
-        console=console,
-        disable=not show,
+    bar = progress_bar(
+        "campaign",
+        "done {task.fields[done]} · failed {task.fields[failed]} · "
+        "remaining {task.fields[remaining]} · running {task.fields[running]}",
+        show=show,
     )
     with bar:
         task = bar.add_task(

@@ -14,7 +14,17 @@ import typer
 
 from rovhydro._jsonio import write_json
 
-from ._common import console, friendly_errors, note_replacing
+from ._common import (
+    DensityOption,
+    FluidKindOption,
+    SalinityOption,
+    TemperatureOption,
+    ViscosityOption,
+    console,
+    friendly_errors,
+    note_replacing,
+)
+from ._progress import progress_bar
 
 optimize_app = typer.Typer(
     help="Shape optimization: sweep fits with a sound minimum; surrogate-based optimizer.",
@@ -200,11 +210,11 @@ def run(
         bool, typer.Option("--wake/--no-wake", help="foamToVTK output and wake slices.")
     ] = True,
     progress: Annotated[bool, typer.Option("--progress/--no-progress")] = True,
-    fluid: Annotated[str | None, typer.Option(help="fresh|sea (default: the vehicle's)")] = None,
-    temperature_c: Annotated[float | None, typer.Option(help="water temperature \\[°C]")] = None,
-    salinity_g_kg: Annotated[float | None, typer.Option(help="salinity \\[g/kg]")] = None,
-    rho: Annotated[float | None, typer.Option(help="density \\[kg/m³] (with --nu)")] = None,
-    nu: Annotated[float | None, typer.Option(help="kinematic viscosity \\[m²/s]")] = None,
+    fluid: FluidKindOption = None,
+    temperature_c: TemperatureOption = None,
+    salinity_g_kg: SalinityOption = None,
+    rho: DensityOption = None,
+    nu: ViscosityOption = None,
 ) -> None:
     """Optimise buoyancy-block geometry against CFD drag; cached, resumable; before/after report."""
     from rovhydro.campaign import LocalExecutor
@@ -222,10 +232,9 @@ def run(
     water = fluid_from_options(
         fluid, temperature_c, salinity_g_kg, rho, nu, default=vehicle.fluid_properties
     )
-    template = RunSpec(
-        (1.0, 0.0, 0.0),
+    template = RunSpec.vehicle_template(
+        vehicle,
         water,
-        reference_point_m=tuple(vehicle.r_g),
         mesh_level=mesh_level(mesh),
         domain=box,
         n_layers=layers,
@@ -277,23 +286,7 @@ class _EvaluationBar:
     """A rich progress bar over the optimizer's evaluations (``Evaluation.index`` + 1 done)."""
 
     def __init__(self, budget: int, show: bool) -> None:
-        from rich.progress import (
-            BarColumn,
-            MofNCompleteColumn,
-            Progress,
-            TextColumn,
-            TimeElapsedColumn,
-        )
-
-        self.bar = Progress(
-            TextColumn("[bold]optimize"),
-            BarColumn(),
-            MofNCompleteColumn(),
-            TextColumn("best {task.fields[best]}"),
-            TimeElapsedColumn(),
-            console=console,
-            disable=not show,
-        )
+        self.bar = progress_bar("optimize", "best {task.fields[best]}", show=show)
         self.task = self.bar.add_task("optimize", total=budget, best="–")
         self.best = None
 
