@@ -18,6 +18,7 @@ from ._common import (
     fluid_from_options,
     friendly_errors,
 )
+from ._progress import progress_bar
 
 
 def dimensions(
@@ -100,10 +101,9 @@ def dimensions(
     water = fluid_from_options(
         fluid, temperature_c, salinity_g_kg, rho, nu, default=vehicle.fluid_properties
     )
-    template = RunSpec(
-        (1.0, 0.0, 0.0),
+    template = RunSpec.vehicle_template(
+        vehicle,
         water,
-        reference_point_m=tuple(vehicle.r_g),
         mesh_level=mesh_level(mesh),
         domain=box,
         n_layers=layers,
@@ -179,25 +179,8 @@ class _ScaleBar:
     """A rich progress bar over the scales of the study (each one CFD run or a stored one)."""
 
     def __init__(self, show: bool) -> None:
-        from rich.progress import (
-            BarColumn,
-            MofNCompleteColumn,
-            Progress,
-            TextColumn,
-            TimeElapsedColumn,
-        )
-
-        self.bar = Progress(
-            TextColumn("[bold]study dimensions"),
-            BarColumn(),
-            MofNCompleteColumn(),
-            TextColumn("{task.fields[last]}"),
-            TimeElapsedColumn(),
-            console=console,
-            disable=not show,
-        )
+        self.bar = progress_bar("study dimensions", "{task.fields[last]}", show=show)
         self.task = self.bar.add_task("study", total=None, last="")
-
         self.started = False
 
     def __enter__(self):
