@@ -158,6 +158,8 @@ def _table(study) -> list[str]:
     lines = [
         "reference area S: silhouette of each stretched surface along the run direction "
         "(seed 001 Eq. 17; Table 7's area is not stated: compared as a trend)",
+        "C_D/C_D1: ours over scale 1; T7/T7_1: seed 001 Table 7 over its 1.0 (linear between "
+        "its 0.1 steps); Eq.16: seed 001 Eq. 16 read as X = L/L0, Y = H/H0",
         head,
     ]
     for c, r in zip(study.comparison_rows(), study.rows, strict=True):
