@@ -16,6 +16,7 @@ from typer.testing import CliRunner
 
 from rovhydro.campaign import run_in_process_group
 from rovhydro.cfd import Domain, RunSpec, StoppingRule
+from rovhydro.cfd._case import background_cell_m
 from rovhydro.cli import app
 from rovhydro.spec import Fluid, load_vehicle
 from rovhydro.study import run_dimension_study
@@ -119,6 +120,15 @@ def test_study_dimensions_writes_its_files_and_columns_and_resumes(box_toml, tmp
     assert "Table 7" in fit["trend_statements"][0]
     assert "frontal area" in fit["reference_area"]
     assert (out / "study.png").stat().st_size > 10_000
+    # both lengths meshed with the baseline's background cell (that of the 0.4 m box), not
+    # with one that follows each stretched body's largest extent (0.28 m, 0.52 m)
+    cells = {
+        json.loads(
+            (out / "campaign" / "runs" / r["run_id"] / "case" / "rovhydro-case.json").read_text()
+        )["mesh"]["background_cell_m"]
+        for r in fit["rows"]
+    }
+    assert len(cells) == 1 and cells.pop() == pytest.approx(background_cell_m(0.4, 0))
     assert "Table 7" in result.output and "2 CFD runs computed, 0 from the store" in result.output
     # the same study again: both runs from the store, the same numbers
     again = _study(box_toml, out)

@@ -341,7 +341,8 @@ def write_body_case(
 ) -> dict:
     """Write a complete case for the body in ``stl_path`` and return its record.
 
-    ``background_extent_m`` and ``symmetry_axis``: see :func:`plan_mesh`; ``audit_stl``: the
+    ``background_extent_m`` (default: ``spec.background_extent_m``) and ``symmetry_axis``:
+    see :func:`plan_mesh`; ``audit_stl``: the
     surface the mesh audit compares with (default: ``stl_path``; a body that passes through
     the symmetry planes is audited against its part inside the domain); ``time_step_s``: Δt
     of a transient (pimpleFoam) run [s] (default 0.005 L/U, seed 001 §3.2).
@@ -358,7 +359,8 @@ def write_body_case(
     surface = read_stl(stl)
     if len(surface.vertices) == 0:
         raise ValueError(f"{stl}: the STL holds no triangles")
-    plan = plan_mesh(np.asarray(surface.vertices), spec, background_extent_m, symmetry_axis)
+    extent = background_extent_m if background_extent_m is not None else spec.background_extent_m
+    plan = plan_mesh(np.asarray(surface.vertices), spec, extent, symmetry_axis)
     from ._audit import member_thickness_m, stl_solids
 
     solids = stl_solids(stl)

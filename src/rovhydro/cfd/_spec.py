@@ -166,6 +166,10 @@ class RunSpec:
     member_cells : member-aware refinement: each surface region (STL solid) is refined until
         its thinnest member is at least this many surface cells across [-] (None: every
         region at the same snappy level).
+    background_extent_m : the length [m] the background cell of a mesh level scales with
+        (None: the body's largest extent). A study of one body stretched to several sizes
+        (``rovhydro study dimensions``) fixes it to the baseline's, so every size is meshed
+        with the same cells.
     """
 
     velocity: tuple[float, float, float]
@@ -183,6 +187,7 @@ class RunSpec:
     solver: str = "simpleFoam"
     n_procs: int = 1
     member_cells: float | None = None
+    background_extent_m: float | None = None
 
     def __post_init__(self) -> None:
         velocity = tuple(float(c) for c in self.velocity)
@@ -213,6 +218,11 @@ class RunSpec:
         if self.member_cells is not None and not (0 < self.member_cells <= 16):
             raise ValueError(
                 f"member_cells = {self.member_cells}: give cells across a member in (0, 16]"
+            )
+        extent = self.background_extent_m
+        if extent is not None and not (math.isfinite(extent) and extent > 0):
+            raise ValueError(
+                f"background_extent_m = {extent}: give a length > 0 [m] (or None: the body's)"
             )
         if (self.n_layers is not None and self.n_layers < 0) or self.layer_expansion <= 1.0:
             raise ValueError("layers: n_layers ≥ 0 (or None: automatic) and layer_expansion > 1")
@@ -299,6 +309,8 @@ class RunSpec:
         data = asdict(self)
         if self.member_cells is None:  # absent: the ids of earlier runs stay the same
             data.pop("member_cells")
+        if self.background_extent_m is None:  # absent: earlier ids stay the same
+            data.pop("background_extent_m")
         data["fluid"] = self.fluid.as_dict()
         data["wall_treatment"] = self.wall_treatment.value
         data["freestream"] = self.freestream.tolist()

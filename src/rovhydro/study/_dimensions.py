@@ -4,7 +4,8 @@ The vehicle's surface (seed 001 §5.2 case 3 by default: no cuboids, no cylinder
 along one body axis by each scale — x ← c + s·(x − c) about the moment reference point c (the
 CG), the other two coordinates unchanged, so every member keeps its place relative to the
 others and stretches with the frame — and each stretched surface is run as one straight-line
-CFD run in one campaign store (``OUT/campaign``): a run's id is the hash of its surface and
+CFD run, meshed with the baseline's background cell (``RunSpec.background_extent_m``), in one
+campaign store (``OUT/campaign``): a run's id is the hash of its surface and
 settings, so an interrupted study, a repeated one and the shared scale 1.0 of two sweeps are
 read from the store, never run twice.
 
@@ -535,7 +536,14 @@ def run_dimension_study(
     flow_axis = "xyz"[int(np.argmax(np.abs(unit)))]
     base = case_surface(vehicle, case)
     centre = (float(vehicle.r_g[0]), float(vehicle.r_g[1]), float(vehicle.r_g[2]))
-    template = replace(template, reference_point_m=centre)
+    # every scale meshed with the baseline's cells (the background cell follows the largest
+    # extent otherwise, and a stretched body would get a coarser or finer mesh with its size)
+    extent = float(np.ptp(np.asarray(base.mesh.bounds), axis=0).max())
+    template = replace(
+        template,
+        reference_point_m=centre,
+        background_extent_m=template.background_extent_m or extent,
+    )
     settings = _settings(vehicle, template, case, direction, float(speed_m_s))
     out.mkdir(parents=True, exist_ok=True)
     sweeps = _sweeps_of(out, settings, vary, scales)
