@@ -18,6 +18,7 @@ waiting for a core.
 from __future__ import annotations
 
 import argparse
+import os
 import subprocess
 import sys
 import time
@@ -53,7 +54,8 @@ def _study(out: Path, mesh: str, extra: list[str]) -> tuple[float, str]:
         *extra,
     ]
     start = time.monotonic()
-    done = subprocess.run(command, capture_output=True, text=True)
+    env = {**os.environ, "COLUMNS": "200"}  # one line per row, as in a wide terminal
+    done = subprocess.run(command, capture_output=True, text=True, env=env)
     wall = time.monotonic() - start
     text = done.stdout + done.stderr
     if done.returncode != 0:

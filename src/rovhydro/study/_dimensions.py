@@ -69,7 +69,6 @@ SURFACE_SEGMENTS = 48  # segments around a cylinder, as characterize's surfaces
 # other rows, docs/vv-and-empirical.md)
 EQ16_READING = "X = L/L0, Y = H/H0"
 TREND_TOLERANCE = 0.0  # an exponent whose 95 % interval holds 0 is "flat"
-FORCE_FLAT = 0.01  # a force that changes by less than 1 % over the sweep is "flat"
 
 
 def parse_dimensions(text: str) -> tuple[str, ...]:
@@ -261,7 +260,7 @@ def fit_power_law(rows: Sequence[ScaleRow]) -> PowerLawFit:
 def trend_of(value: float, ci: tuple[float, float] | None) -> str:
     """``decreases`` / ``increases`` with the dimension, or ``flat`` when the 95 % interval of
     the exponent holds 0 (the sign alone, marked, when there is no interval)."""
-    if ci is not None and ci[0] <= TREND_TOLERANCE <= ci[1]:
+    if abs(value) <= 1e-12 or (ci is not None and ci[0] <= TREND_TOLERANCE <= ci[1]):
         return "flat"
     word = "decreases" if value < 0 else "increases"
     return word if ci is not None else f"{word} (no interval)"
@@ -349,16 +348,14 @@ class DimensionStudy:
         return out
 
     def _force_trend(self, dimension: str) -> str:
-        rows = sorted(
-            (r for r in self.rows if r.dimension == dimension and r.force_n is not None),
-            key=lambda r: r.scale,
-        )
-        if len(rows) < 2:
+        """The trend of F ∝ scale^k over the sweep (least squares on ln F, as the C_D fit)."""
+        rows = [r for r in self.rows if r.dimension == dimension and r.force_n and r.force_n > 0]
+        if len({round(r.scale, 9) for r in rows}) < 2:
             return "not resolved (fewer than two scales with forces)"
-        ratio = rows[-1].force_n / rows[0].force_n  # type: ignore[operator]
-        if abs(ratio - 1) < FORCE_FLAT:
-            return "flat"
-        return "decreases" if ratio < 1 else "increases"
+        design = np.column_stack([np.ones(len(rows)), np.log([r.scale for r in rows])])
+        observed = np.log(np.array([float(r.force_n or 0.0) for r in rows]))
+        fit = linear_fit(design, observed, f"ln F, exponent of {dimension}")
+        return trend_of(float(fit.values[1]), fit.ci95[1])
 
     def trend_lines(self) -> list[str]:
         """The plain statement per dimension (printed and in ``fit.json``)."""
