@@ -190,19 +190,20 @@ def identify(
     else:
         if added_mass is not None:
             table = idf.remove_ideal_fluid(table, added_mass, origin)
-        results = _fit(
-            idf,
+        results, skipped = idf.fit_model(
             table,
-            model,
-            axes,
-            regressors,
-            components,
-            fourier_order,
-            symmetric,
-            length,
-            density,
-            weighted,
+            model.value,
+            axes=_split(axes) if axes is not None else None,
+            regressors=_split(regressors) if regressors else None,
+            components=_split(components) if components else None,
+            fourier_order=fourier_order,
+            symmetric=symmetric,
+            length_m=length,
+            rho=density,
+            weighted=weighted,
         )
+        if skipped:
+            console.print(f"skipped: {'; '.join(skipped)}")
         coefficients = CoefficientSet()
         for r in results:
             coefficients.update(r.coefficient_set())
@@ -229,77 +230,6 @@ def _added_mass_origin(spec, vehicle_path: Path | None) -> str:
     if spec is None or vehicle_path is None:
         return ""
     return f"{vehicle_path.name}, {spec.added_mass_source or 'added_mass'}"
-
-
-def _fit(
-    idf,
-    table,
-    model: Model,
-    axes,
-    regressors,
-    components,
-    order,
-    symmetric,
-    length,
-    density,
-    weighted: bool = False,
-) -> list:
-    import numpy as np
-
-    if model is Model.regressors:
-        if not regressors:
-            raise ValueError("--model regressors: give the names, e.g. --regressors 'Yv|v|,Nvr'")
-        return idf.fit_regressors(table, _split(regressors), length, density, weighted)
-    if model is Model.fourier:
-        if length is None:
-            raise ValueError("--model fourier: give the reference length --length-m or --vehicle")
-        rows = table.select(idf.horizontal_translation_mask(table))
-        chosen = (
-            _split(components)
-            if components
-            else [c for c in "XYN" if np.any(~np.isnan(rows.forces[:, idf.FORCE_COLUMNS.index(c)]))]
-        )
-        if not chosen:
-            raise ValueError("--model fourier: no X, Y or N measured in horizontal translation")
-        return [idf.fit_drift_fourier(table, c, length, order, symmetric, density) for c in chosen]
-    default = "u,v,w" if model is Model.asymmetric else "u,v,w,p,q,r"
-    results, skipped = [], []
-    for axis in _split(axes or default):
-        force = (
-            idf.FORCE_COLUMNS[idf.VELOCITY_COLUMNS.index(axis)]
-            if axis in idf.VELOCITY_COLUMNS
-            else None
-        )
-        if force is None:
-            raise ValueError(f"--axes: {axis!r} is not one of u v w p q r")
-        rows = table.pure_axis(axis)
-        speeds = rows.nu[
-            ~np.isnan(rows.forces[:, idf.FORCE_COLUMNS.index(force)]),
-            idf.VELOCITY_COLUMNS.index(axis),
-        ]
-        needed = 2 if model is not Model.axis else 1
-        both_signs = model is not Model.asymmetric or (np.any(speeds > 0) and np.any(speeds < 0))
-        if speeds.size < needed or not both_signs:
-            skipped.append(
-                f"{force} ({speeds.size} pure-{axis} rows with {force}"
-                f"{'' if both_signs else ', one direction only'})"
-            )
-            if axes is not None:
-                raise ValueError(f"--axes {axis}: cannot fit {model.value}: {skipped[-1]}")
-            continue
-        if model is Model.asymmetric:
-            results.append(idf.fit_asymmetric(table, axis, weighted))
-        else:
-            results.append(
-                idf.fit_axis_damping(
-                    table, axis, linear=model is Model.axis_linear, weighted=weighted
-                )
-            )
-    if skipped:
-        console.print(f"skipped: {'; '.join(skipped)}")
-    if not results:
-        raise ValueError(f"--model {model.value}: no axis has enough pure-axis rows with forces")
-    return results
 
 
 def _print(results, out: Path) -> None:

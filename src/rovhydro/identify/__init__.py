@@ -35,6 +35,7 @@ from ._coupling import (
     vertical_translation_mask,
 )
 from ._energy import IdentifyWarning, energy_feeding_terms
+from ._explicit import EXPLICIT_MODELS, fit_model, own_axis_speeds
 from ._ideal import ideal_fluid_load, subtract_ideal_fluid
 from ._leastsq import FitResult, least_squares
 from ._models import (
@@ -89,6 +90,7 @@ __all__ = [
     "write_force_table_netcdf",
     "AXIS_FORCE",
     "CROSS_FLOW_MOMENTS",
+    "EXPLICIT_MODELS",
     "FORCE_COLUMNS",
     "FitResult",
     "IdentifyWarning",
@@ -110,6 +112,7 @@ __all__ = [
     "fit_coupling",
     "fit_cross_flow",
     "fit_drift_fourier",
+    "fit_model",
     "fit_regressors",
     "fit_summary",
     "force_table_text",
@@ -124,6 +127,7 @@ __all__ = [
     "least_squares",
     "linear_derivatives",
     "oblique_mask",
+    "own_axis_speeds",
     "prime_scale",
     "read_force_table",
     "regressor_columns",

@@ -16,9 +16,7 @@ import numpy as np
 
 from rovhydro._jsonio import write_json
 from rovhydro.spec import (
-    FORCES,
     SOURCES,
-    VELOCITY_COLUMNS,
     Coefficient,
     CoefficientSet,
     ForceTable,
@@ -26,6 +24,7 @@ from rovhydro.spec import (
 )
 
 from ._coupling import fit_coupling
+from ._explicit import own_axis_speeds
 from ._ideal import subtract_ideal_fluid
 from ._leastsq import FitResult
 from ._models import (
@@ -103,9 +102,7 @@ def axis_fit(table: ForceTable, axis: str, weighted: bool = False) -> FitResult 
     Runs in both directions: the asymmetric pair ``Fx|x|`` and ``Fxx`` (seed 002 Table 12);
     one direction only: ``Fx|x|`` alone (the drag per x² of the direction that was run).
     """
-    rows = table.pure_axis(axis)
-    measured = ~np.isnan(rows.forces[:, FORCES.index(AXIS_FORCE[axis])])
-    speeds = rows.nu[measured, VELOCITY_COLUMNS.index(axis)]
+    speeds = own_axis_speeds(table, axis)
     if speeds.size == 0:
         return None
     if np.any(speeds > 0) and np.any(speeds < 0):
