@@ -82,6 +82,20 @@ def test_stopping_rule_on_every_force():
     assert not is_converged(_history(settled[:80]), rule, reference_length_m=1.88)  # too short
 
 
+def test_a_pure_rotation_is_judged_on_its_moment():
+    """Yaw rotation: N ≈ −50 N·m, forces ≈ 0 (the example's r runs). Noise of ±0.5 % of N/L
+    on every component is settled; a yaw moment creeping by 3 % a window is not."""
+    n, length = 120, 1.54
+    base = np.tile([0.0, 0.0, 0.0, 0.0, 0.0, -50.0], (n, 1))
+    rng = np.random.default_rng(2)
+    noise = rng.normal(0.0, 0.005 * 50.0 / length, (n, 6)) * ([1.0] * 3 + [length] * 3)
+    rule = StoppingRule(tolerance=0.01, window=50, max_iterations=400)
+    assert is_converged(_history(base + noise), rule, reference_length_m=length)
+    creeping = base + noise
+    creeping[:, 5] += np.linspace(0.0, 1.5 * 120 / 50, n)  # 1.5 N·m (3 %) a window
+    assert not is_converged(_history(creeping), rule, reference_length_m=length)
+
+
 def test_divergence_is_nan_or_explosion_and_statistics_use_final_window():
     n = 100
     calm = np.tile([-500.0, 0.0, 0.0, 0.0, 0.0, 0.0], (n, 1))

@@ -11,6 +11,8 @@ import traceback
 from dataclasses import dataclass, replace
 from pathlib import Path
 
+import numpy as np
+
 from rovhydro.cfd import (
     REFINEMENT_RATIO,
     RunSpec,
@@ -34,6 +36,9 @@ class RunTask:
     run_dir: str
     timeout_s: float | None = None
     poll_s: float = 1.0
+    # the flow directions of the runs sharing this run's mesh, and where that mesh is kept
+    shared_directions: tuple | None = None
+    mesh_store: str | None = None
 
     @property
     def case_dir(self) -> Path:
@@ -85,9 +90,19 @@ def run_task(task: RunTask) -> dict:
             record = write_rotating_case(case, task.template, task.run, task.stl_path)
             solver = record["spec"]["solver"]
         else:
-            write_body_case(case, case_spec(task.template, task.run), task.stl_path)
+            shared = None if not task.shared_directions else np.array(task.shared_directions)
+            write_body_case(
+                case,
+                case_spec(task.template, task.run),
+                task.stl_path,
+                shared_directions=shared,
+            )
         result = run_case(
-            case, n_procs=task.template.n_procs, timeout_s=task.timeout_s, poll_s=task.poll_s
+            case,
+            n_procs=task.template.n_procs,
+            timeout_s=task.timeout_s,
+            poll_s=task.poll_s,
+            mesh_store=task.mesh_store if task.shared_directions else None,
         )
     except Exception as err:  # noqa: BLE001 — any tool or writer error is a failed run
         return {

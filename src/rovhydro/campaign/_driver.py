@@ -8,6 +8,8 @@ Layout of a campaign folder ``DIR``::
     DIR/runs/<id>/case/        the OpenFOAM case of a run (logs, postProcessing)
     DIR/runs/<id>/lock.json    host, pid, process group, start time of the run's worker
     DIR/runs/<id>/result.json  the worker's result (written atomically)
+    DIR/meshes/<key>/polyMesh  a mesh shared by the oblique runs of one plane (complete
+                               entries only; kept across resumes)
 
 On start the driver skips finished runs (converged / not-converged; with ``retry_failed``
 also the other final statuses are rerun), and for every other run kills its stale process
@@ -27,9 +29,11 @@ from ._cfd_adapter import RunTask
 from ._executors import LocalExecutor, RunOne
 from ._identity import identity_record, openfoam_version, run_id, surface_hash
 from ._lock import acquire_driver_lock, release_driver_lock, wipe_run
-from ._matrix import CampaignRun, mirror_forces, mirror_pairs
+from ._matrix import CampaignRun, mirror_forces, mirror_pairs, shared_mesh_groups
 from ._store import STORE_NAME, ResultStore
 from ._worker import run_in_process_group
+
+MESH_STORE_NAME = "meshes"  # DIR/meshes: the meshes shared by the oblique runs of a plane
 
 
 @dataclass(frozen=True)
@@ -40,6 +44,7 @@ class PlannedRun:
     run: CampaignRun
     identity: dict
     mirror_of: str | None = None
+    shared_directions: tuple | None = None  # the flow directions sharing its mesh
 
 
 @dataclass(frozen=True)
@@ -70,7 +75,14 @@ class CampaignPlan:
             str(self.run_dir(planned.id)),
             self.timeout_s,
             self.poll_s,
+            planned.shared_directions,
+            str(self.mesh_store) if planned.shared_directions else None,
         )
+
+    @property
+    def mesh_store(self) -> Path:
+        """The meshes shared by the oblique runs of a plane (``rovhydro.cfd.run_case``)."""
+        return self.directory / MESH_STORE_NAME
 
 
 def plan_campaign(
@@ -83,8 +95,13 @@ def plan_campaign(
     timeout_s: float | None = None,
     poll_s: float = 1.0,
     openfoam: str | None = None,
+    share_meshes: bool = True,
 ) -> CampaignPlan:
     """Give every run its id and decide the port/starboard mirror pairs.
+
+    With ``share_meshes`` the computed oblique runs of one plane (one mesh level, one speed)
+    share one mesh with the inflow turned (:func:`shared_mesh_groups`): it is made by the
+    first of them and kept in ``DIR/meshes``.
 
     ``template`` holds the settings shared by every run (fluid, reference point = CG,
     turbulence, walls, domain, stopping rule, ``n_procs``); its velocity is replaced per run.
@@ -104,11 +121,16 @@ def plan_campaign(
     surface = read_stl(local_stl)
     symmetric = mirror and surface_is_symmetric(surface.vertices, surface.faces)
     openfoam = openfoam or openfoam_version()
-    identities = [identity_record(sha, run, template, openfoam) for run in runs]
-    ids = [run_id(identity) for identity in identities]
     pairs = mirror_pairs(runs, symmetric, template.reference_point_m)
+    computed = [i for i in range(len(runs)) if i not in pairs]
+    shared = shared_mesh_groups(runs, computed) if share_meshes else {}
+    shared |= {i: shared[j] for i, j in pairs.items() if j in shared}  # a mirror: its source's
+    identities = [
+        identity_record(sha, run, template, openfoam, shared.get(i)) for i, run in enumerate(runs)
+    ]
+    ids = [run_id(identity) for identity in identities]
     planned = tuple(
-        PlannedRun(ids[i], run, identities[i], ids[pairs[i]] if i in pairs else None)
+        PlannedRun(ids[i], run, identities[i], ids[pairs[i]] if i in pairs else None, shared.get(i))
         for i, run in enumerate(runs)
     )
     return CampaignPlan(directory, local_stl, template, planned, symmetric, timeout_s, poll_s)
@@ -167,6 +189,7 @@ def run_campaign(
                 for p in plan.runs
                 if p.mirror_of is None and _needs_run(stored[p.id].status, retry_failed)
             ]
+            todo = _mesh_order(todo)
             progress = CampaignProgress(total=len(plan.runs))
             pending = {p.id for p in todo}
             for p in plan.runs:
@@ -203,6 +226,22 @@ def run_campaign(
             return progress
     finally:
         release_driver_lock(lock)
+
+
+def _mesh_order(todo: list[PlannedRun]) -> list[PlannedRun]:
+    """The runs in the order they start: the first run of each shared-mesh group, then the
+    runs with their own mesh, then the rest of the groups — so that a run of a group rarely
+    waits for the group's mesh while another core is busy making it."""
+    first, own, rest, seen = [], [], [], set()
+    for p in todo:
+        if p.shared_directions is None:
+            own.append(p)
+        elif p.shared_directions in seen:
+            rest.append(p)
+        else:
+            seen.add(p.shared_directions)
+            first.append(p)
+    return first + own + rest
 
 
 def _mirrored_result(result: dict, source_id: str) -> dict:

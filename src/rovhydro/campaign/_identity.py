@@ -71,9 +71,17 @@ def case_settings(template: RunSpec) -> dict:
 
 
 def identity_record(
-    surface_sha256: str, run: CampaignRun, template: RunSpec, openfoam: str
+    surface_sha256: str,
+    run: CampaignRun,
+    template: RunSpec,
+    openfoam: str,
+    shared_directions: tuple | None = None,
 ) -> dict:
-    """Everything the run id is a hash of, as plain JSON-able data."""
+    """Everything the run id is a hash of, as plain JSON-able data.
+
+    ``shared_directions``: the flow directions of the runs whose shared mesh this run uses
+    (:func:`shared_mesh_groups`); that mesh differs from the run's own, so does the id.
+    """
     return {
         "surface_sha256": surface_sha256,
         "run": {
@@ -81,6 +89,7 @@ def identity_record(
             "nu": list(run.nu),
             "mesh_level": run.mesh_level,
             **({"rotation_method": _rotation_method()} if run.rotates else {}),
+            **({"shared_mesh": [list(d) for d in shared_directions]} if shared_directions else {}),
         },
         "settings": case_settings(template),
         "openfoam": openfoam,

@@ -273,6 +273,38 @@ def matrix_from_mapping(section: Mapping) -> list[CampaignRun]:
     )
 
 
+SHARED_MESH_KINDS = ("oblique-h", "oblique-v")  # one mesh per plane, the inflow turned
+
+
+def shared_mesh_groups(
+    runs: Sequence[CampaignRun], computed: Iterable[int]
+) -> dict[int, tuple[tuple[float, float, float], ...]]:
+    """The oblique runs that share one mesh: run index → the flow directions of its group.
+
+    A group is the computed runs (indices ``computed``; mirror images share their source's
+    mesh) of one oblique plane at one mesh level and one speed (the first cell follows the
+    speed), when it holds two runs or more. The directions are the freestream directions
+    −V/|V|, in the order of ``runs``.
+    """
+    groups: dict[tuple, list[int]] = {}
+    for i in computed:
+        run = runs[i]
+        if run.kind in SHARED_MESH_KINDS and not run.rotates:
+            speed = round(float(np.linalg.norm(run.velocity)), 9)
+            groups.setdefault((run.kind, run.mesh_level, speed), []).append(i)
+    out = {}
+    for members in groups.values():
+        if len(members) < 2:
+            continue
+        members.sort()
+        dirs = tuple(
+            vector3(-np.asarray(runs[i].velocity) / np.linalg.norm(runs[i].velocity))
+            for i in members
+        )
+        out.update({i: dirs for i in members})
+    return out
+
+
 def mirror_pairs(
     runs: Sequence[CampaignRun],
     symmetric_surface: bool,

@@ -43,7 +43,7 @@ from ._rotating import (
     write_rotating_mesh_case,
     write_srf_case,
 )
-from ._runner import RunResult, run_case
+from ._runner import RunResult, mesh_key, run_case
 from ._spec import (
     DOMAINS,
     REFINEMENT_RATIO,
@@ -135,6 +135,7 @@ __all__ = [
     "mesh_level",
     "openfoam_environment",
     "read_forces",
+    "mesh_key",
     "run_case",
     "run_force_table",
     "window_statistics",

@@ -73,6 +73,9 @@ class MeshPlan:
     wake_e3: tuple[float, float, float]
     location_in_mesh: tuple[float, float, float]
     symmetry_axis: int | None = None  # faces normal to it: the symmetryPlane patch ``span``
+    # further wake boxes (origin, span, e1, e3) of a mesh shared by several flow directions
+    extra_wakes: tuple = ()
+    mesh_length_m: float | None = None  # flow length that sized the first cell (shared mesh)
 
 
 def write_record(case: Path, record: dict) -> dict:
@@ -102,13 +105,21 @@ def plan_mesh(
     spec: RunSpec,
     background_extent_m: float | None = None,
     symmetry_axis: int | None = None,
+    shared_directions: np.ndarray | None = None,
 ) -> MeshPlan:
     """Size the background box and the refinement boxes for ``vertices`` (n, 3) [m].
 
     ``background_extent_m``: the extent the background cell scales with (default: the body's
     largest). ``symmetry_axis``: a quasi-2-D case — along that axis the domain is two
     background cells wide between symmetry planes, and the body may pass through them.
+    ``shared_directions``: unit freestream directions (m, 3) of runs that share one mesh (the
+    oblique runs of a plane): the box is the union of each direction's box, there is one wake
+    box per direction, and the flow length (first cell, layers) is the largest of them, so
+    the mesh is the same for each of them; the spec's own direction gives the reference
+    length and area.
     """
+    if shared_directions is not None:
+        return _shared_plan(vertices, spec, background_extent_m, np.asarray(shared_directions))
     lo, hi = vertices.min(axis=0), vertices.max(axis=0)
     centre, extent = 0.5 * (lo + hi), hi - lo
     d = spec.flow_direction
@@ -158,6 +169,42 @@ def plan_mesh(
     )
 
 
+def _shared_plan(
+    vertices: np.ndarray, spec: RunSpec, background_extent_m: float | None, dirs: np.ndarray
+) -> MeshPlan:
+    """The plan of a mesh shared by the flow directions ``dirs`` (see :func:`plan_mesh`)."""
+    from dataclasses import replace
+
+    if dirs.ndim != 2 or dirs.shape[1] != 3 or len(dirs) == 0:
+        raise ValueError("shared_directions: give an (m, 3) array of flow directions")
+    own = plan_mesh(vertices, spec, background_extent_m)
+    plans = [
+        plan_mesh(vertices, replace(spec, velocity=tuple(-spec.speed * d / np.linalg.norm(d))))
+        for d in dirs
+    ]
+    h = own.background_cell_m
+    centre = 0.5 * (np.array(own.body_lower) + np.array(own.body_upper))
+    lower = np.min([p.lower for p in plans], axis=0)
+    upper = np.max([p.upper for p in plans], axis=0)
+    # each plan has whole cells either side of the centre: so has the union
+    n_minus = np.rint((centre - lower) / h).astype(int)
+    n_plus = np.rint((upper - centre) / h).astype(int)
+    wakes = tuple((p.wake_origin, p.wake_span, p.wake_e1, p.wake_e3) for p in plans)
+    return replace(
+        own,
+        lower=vector3(centre - n_minus * h),
+        upper=vector3(centre + n_plus * h),
+        cells=tuple(int(a + b) for a, b in zip(n_minus, n_plus, strict=True)),
+        wake_origin=wakes[0][0],
+        wake_span=wakes[0][1],
+        wake_e1=wakes[0][2],
+        wake_e3=wakes[0][3],
+        extra_wakes=wakes[1:],
+        location_in_mesh=vector3(centre - n_minus * h + np.array([0.5137, 0.4719, 0.4523]) * h),
+        mesh_length_m=max(p.flow_length_m for p in plans),
+    )
+
+
 def _vec(a) -> tuple[float, ...]:
     return tuple(float(x) for x in a)
 
@@ -201,7 +248,7 @@ def _block_mesh(plan: MeshPlan) -> dict:
 
 
 def _snappy(plan: MeshPlan, spec: RunSpec, first_cell: float, levels: dict[str, int]) -> dict:
-    near = 0.25 * plan.flow_length_m
+    near = 0.25 * (plan.mesh_length_m or plan.flow_length_m)
     regions = {
         kind: {"level": (level, level)} for kind, level in levels.items() if level != SURFACE_LEVEL
     }
@@ -230,6 +277,16 @@ def _snappy(plan: MeshPlan, spec: RunSpec, first_cell: float, levels: dict[str, 
                 "e1": _vec(plan.wake_e1),
                 "e3": _vec(plan.wake_e3),
             },
+            **{
+                f"wake{i}": {
+                    "type": "searchableRotatedBox",
+                    "origin": _vec(origin),
+                    "span": _vec(span),
+                    "e1": _vec(e1),
+                    "e3": _vec(e3),
+                }
+                for i, (origin, span, e1, e3) in enumerate(plan.extra_wakes, start=1)
+            },
         },
         "castellatedMeshControls": {
             "maxLocalCells": 2_000_000,
@@ -248,6 +305,10 @@ def _snappy(plan: MeshPlan, spec: RunSpec, first_cell: float, levels: dict[str, 
             "refinementRegions": {
                 "nearBody": {"mode": "inside", "levels": ((1e15, NEAR_LEVEL),)},
                 "wake": {"mode": "inside", "levels": ((1e15, WAKE_LEVEL),)},
+                **{
+                    f"wake{i}": {"mode": "inside", "levels": ((1e15, WAKE_LEVEL),)}
+                    for i in range(1, len(plan.extra_wakes) + 1)
+                },
             },
             "locationInMesh": _vec(plan.location_in_mesh),
             "allowFreeStandingZoneFaces": True,
@@ -338,13 +399,17 @@ def write_body_case(
     symmetry_axis: int | None = None,
     audit_stl: str | Path | None = None,
     time_step_s: float | None = None,
+    shared_directions: np.ndarray | None = None,
 ) -> dict:
     """Write a complete case for the body in ``stl_path`` and return its record.
 
     ``background_extent_m`` and ``symmetry_axis``: see :func:`plan_mesh`; ``audit_stl``: the
     surface the mesh audit compares with (default: ``stl_path``; a body that passes through
     the symmetry planes is audited against its part inside the domain); ``time_step_s``: Δt
-    of a transient (pimpleFoam) run [s] (default 0.005 L/U, seed 001 §3.2).
+    of a transient (pimpleFoam) run [s] (default 0.005 L/U, seed 001 §3.2);
+    ``shared_directions``: the flow directions of the runs sharing this case's mesh
+    (:func:`plan_mesh`): their meshing dictionaries are identical, so ``run_case`` with a
+    mesh store meshes once for all of them.
 
     The record (also written as ``rovhydro-case.json``) holds the run specification, the
     mesh plan, the first-cell height and its source: the exact parameters that made the case.
@@ -358,7 +423,9 @@ def write_body_case(
     surface = read_stl(stl)
     if len(surface.vertices) == 0:
         raise ValueError(f"{stl}: the STL holds no triangles")
-    plan = plan_mesh(np.asarray(surface.vertices), spec, background_extent_m, symmetry_axis)
+    plan = plan_mesh(
+        np.asarray(surface.vertices), spec, background_extent_m, symmetry_axis, shared_directions
+    )
     from ._audit import member_thickness_m, stl_solids
 
     solids = stl_solids(stl)
@@ -366,7 +433,11 @@ def write_body_case(
     thickness = {k: member_thickness_m(every, t) for k, t in solids.items()}
     levels = surface_levels(thickness, plan.background_cell_m, spec.member_cells)
     first_cell, source = first_cell_height_m(
-        spec.speed, plan.flow_length_m, spec.target_y_plus, spec.fluid, spec.wall_treatment
+        spec.speed,
+        plan.mesh_length_m or plan.flow_length_m,
+        spec.target_y_plus,
+        spec.fluid,
+        spec.wall_treatment,
     )
     (case / "constant" / "triSurface").mkdir(parents=True, exist_ok=True)
     shutil.copyfile(stl, case / "constant" / "triSurface" / "body.stl")

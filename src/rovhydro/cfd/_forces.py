@@ -153,8 +153,18 @@ def window_statistics(history: ForceHistory, window: int) -> ForceStatistics:
 
 
 def force_scales(mean: np.ndarray, reference_length_m: float) -> np.ndarray:
-    """Scales of the six components: the largest |mean force| for X Y Z, times L for K M N."""
-    force_scale = max(float(np.max(np.abs(mean[:3]))), 1e-12)
+    """Scales of the six components: the run's largest load as a force — the largest |mean
+    force|, or the largest |mean moment| / L if larger — for X Y Z, times L for K M N.
+
+    A pure rotation's load is a moment while its forces are near zero: scaled by the forces
+    alone, the rule would ask its moment to settle to a fraction of a per cent of itself
+    (the yaw runs of the example never stopped before the iteration limit).
+    """
+    force_scale = max(
+        float(np.max(np.abs(mean[:3]))),
+        float(np.max(np.abs(mean[3:]))) / reference_length_m,
+        1e-12,
+    )
     return np.array([force_scale] * 3 + [force_scale * reference_length_m] * 3)
 
 

@@ -6,13 +6,23 @@ One code path for every case: the steps in ``rovhydro-case.json`` (blockMesh, sn
 history is read every ``poll_s``: NaN or exploding forces end it as ``diverged``; when the
 stopping rule holds, ``stopAt writeNow`` is written to the controlDict and the solver writes
 and stops. Every tool's output goes to ``log.<tool>`` in the case; a failure keeps its tail.
+
+With a mesh store (``run_case(..., mesh_store=DIR)``) the meshing steps run once per set of
+identical meshing inputs (:func:`mesh_key`: the meshing dictionaries and surfaces): the first
+run meshes under a file lock and keeps ``constant/polyMesh`` in ``DIR/<key>/``; every later run
+with the same key copies it (the oblique runs of one plane, whose cases are written with
+``shared_directions``). An interrupted meshing leaves no entry, so a resumed campaign meshes
+again.
 """
 
 from __future__ import annotations
 
+import fcntl
+import hashlib
 import json
 import os
 import re
+import shutil
 import signal
 import subprocess
 import time
@@ -185,10 +195,75 @@ def _request_stop(case: Path) -> None:
     )
 
 
+def _mesh(case: Path, record: dict, env: dict, deadline: float, poll_s: float) -> None:
+    """Run the case's meshing steps (blockMesh, snappy …); a failure is ``mesh-failed``."""
+    for step in record["steps"]:
+        args = step.split()
+        code, log = _tool(case, args, args[0], env, deadline, poll_s)
+        text = log.read_text(encoding="utf-8", errors="replace")
+        if code != 0 or "FOAM FATAL" in text:
+            raise _Failure(RunStatus.MESH_FAILED, f"{args[0]} failed (exit {code})", log)
+
+
+# the files that make the mesh: two cases with the same bytes here get the same mesh
+_MESH_INPUTS = (
+    "system/blockMeshDict",
+    "system/surfaceFeatureExtractDict",
+    "system/snappyHexMeshDict",
+    "system/topoSetDict",
+)
+
+
+def mesh_key(case_dir: str | Path) -> str:
+    """SHA-256 (16 hex digits) of a written case's meshing inputs: its meshing steps, the
+    dictionaries they read and the surfaces in ``constant/triSurface``."""
+    case = Path(case_dir)
+    record = json.loads((case / CASE_RECORD).read_text(encoding="utf-8"))
+    digest = hashlib.sha256(json.dumps(record["steps"]).encode())
+    files = [case / rel for rel in _MESH_INPUTS]
+    files += sorted((case / "constant" / "triSurface").glob("*"))
+    for f in files:
+        if f.is_file():
+            digest.update(f.relative_to(case).as_posix().encode() + b"\0" + f.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+def _mesh_with_store(
+    case: Path, record: dict, store: Path, env: dict, deadline: float, poll_s: float
+) -> tuple[str, bool]:
+    """Mesh the case, or copy its mesh from ``store``; returns (key, reused)."""
+    key = mesh_key(case)
+    store.mkdir(parents=True, exist_ok=True)
+    entry = store / key
+    with (store / f"{key}.lock").open("w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)  # a second run of the group waits for the first
+        if (entry / "polyMesh").is_dir():
+            shutil.rmtree(case / "constant" / "polyMesh", ignore_errors=True)
+            shutil.copytree(entry / "polyMesh", case / "constant" / "polyMesh")
+            (case / "log.meshStore").write_text(f"mesh {key} copied from {entry}\n")
+            return key, True
+        _mesh(case, record, env, deadline, poll_s)
+        staging = store / f"{key}.partial-{os.getpid()}"
+        shutil.rmtree(staging, ignore_errors=True)
+        shutil.copytree(case / "constant" / "polyMesh", staging / "polyMesh")
+        for log in case.glob("log.*"):
+            shutil.copyfile(log, staging / log.name)
+        staging.rename(entry)  # complete entries only: a killed run leaves a partial folder
+        (case / "log.meshStore").write_text(f"mesh {key} made here and stored in {entry}\n")
+        return key, False
+
+
 def run_case(
-    case_dir: str | Path, n_procs: int = 1, timeout_s: float | None = None, poll_s: float = 1.0
+    case_dir: str | Path,
+    n_procs: int = 1,
+    timeout_s: float | None = None,
+    poll_s: float = 1.0,
+    mesh_store: str | Path | None = None,
 ) -> RunResult:
     """Mesh and solve the case in ``case_dir`` (written by a ``write_*_case`` function).
+
+    ``mesh_store``: a folder of meshes shared by cases with the same meshing inputs
+    (:func:`mesh_key`); None: the case meshes itself.
 
     Returns a :class:`RunResult` whatever happens: its ``status`` is one of
     :class:`RunStatus` and failures keep the log tail of the tool that failed.
@@ -204,14 +279,15 @@ def run_case(
     env = openfoam_environment()
     try:
         start = time.monotonic()
-        for step in record["steps"]:
-            args = step.split()
-            code, log = _tool(case, args, args[0], env, deadline, poll_s)
-            text = log.read_text(encoding="utf-8", errors="replace")
-            if code != 0 or "FOAM FATAL" in text:
-                raise _Failure(RunStatus.MESH_FAILED, f"{args[0]} failed (exit {code})", log)
+        if mesh_store is None:
+            _mesh(case, record, env, deadline, poll_s)
+            reused = None
+        else:
+            reused = _mesh_with_store(case, record, Path(mesh_store), env, deadline, poll_s)
         _code, log = _tool(case, ["checkMesh"], "checkMesh", env, deadline, poll_s)
         result.mesh = parse_check_mesh(log.read_text(encoding="utf-8", errors="replace"))
+        if reused is not None:
+            result.mesh["store_key"], result.mesh["reused"] = reused
         result.timings_s["meshing"] = time.monotonic() - start
         _check_mesh_usable(result.mesh, record, log)
         result.mesh_audit = _audit(case, record, result.mesh)

@@ -126,8 +126,9 @@ class InletTurbulence:
 @dataclass(frozen=True)
 class StoppingRule:
     """Converged when the moving average of every force and moment changes by less than
-    ``tolerance`` (a fraction) over ``window`` iterations; forces are scaled by the largest
-    mean force component, moments by that force times the reference length."""
+    ``tolerance`` (a fraction) over ``window`` iterations; forces are scaled by the run's
+    largest load as a force (the largest mean force, or the largest mean moment over the
+    reference length if larger), moments by that force times the reference length."""
 
     tolerance: float = 0.01
     window: int = 50

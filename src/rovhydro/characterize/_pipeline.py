@@ -94,10 +94,15 @@ class Characterization:
 
 
 def default_executor():
-    """One CFD run at a time on up to two MPI ranks."""
+    """Up to two CFD runs at a time, one MPI rank each.
+
+    Measured on the example's quick mesh (docs/campaign.md, "One case on 2 ranks or two
+    cases on 1 rank"): meshing is serial and the solver scales 1.5× on 2 ranks, so two
+    single-rank runs side by side finish a pair of runs about 1.4× sooner.
+    """
     from rovhydro.campaign import LocalExecutor
 
-    return LocalExecutor(1, max(1, min(2, os.cpu_count() or 1)))
+    return LocalExecutor(max(1, min(2, os.cpu_count() or 1)), 1)
 
 
 def _fluid(vehicle: Vehicle) -> dict:
@@ -162,7 +167,7 @@ def characterize(
     source : with ``forces_csv``, the rows to use (experiment / cfd / empirical / all;
         default: the experiment rows of a mixed table, see ``identify.select_source``).
     executor : ``rovhydro.campaign`` LocalExecutor or DaskExecutor for the CFD runs
-        (default: one run at a time on up to 2 ranks).
+        (default: two runs at a time on 1 rank each, :func:`default_executor`).
     progress : receives start / update / finish per stage.
     """
     vehicle_toml, out_dir = Path(vehicle_toml), Path(out_dir)

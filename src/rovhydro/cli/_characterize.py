@@ -12,7 +12,7 @@ from rich.markup import escape
 from ._common import console, friendly_errors
 
 EXECUTOR_HELP = (
-    "CFD runs: local (one run on up to 2 ranks), local:JOBSxNP (e.g. local:1x2), "
+    "CFD runs: local (two runs at a time on 1 rank each), local:JOBSxNP (e.g. local:1x2), "
     "dask:tcp://HOST:PORT or dask-local:N"
 )
 
