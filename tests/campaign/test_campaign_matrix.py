@@ -153,3 +153,51 @@ def test_run_id_changes_with_everything_that_changes_the_answer():
         )
         == base
     )
+
+
+def test_oblique_runs_of_a_plane_share_one_mesh_and_their_mirrors_its_record(cube_stl):
+    """Drift ±30°, ±60° and α ±20° at one level: the computed β runs form one group (their
+    mirrors carry the same directions), the α runs another; straight runs mesh alone."""
+    from rovhydro.campaign import (
+        oblique_horizontal_matrix,
+        oblique_vertical_matrix,
+        plan_campaign,
+        straight_line_matrix,
+    )
+    from rovhydro.cfd import RunSpec
+    from rovhydro.spec import Fluid
+
+    runs = (
+        straight_line_matrix([1.0], ["+x"], 0)
+        + oblique_horizontal_matrix([1.0], [-60.0, -30.0, 30.0, 60.0], 0)
+        + oblique_vertical_matrix([1.0], [-20.0, 20.0], 0)
+    )
+    template = RunSpec((1.0, 0.0, 0.0), Fluid.fresh(16))
+    import tempfile
+    from pathlib import Path
+
+    with tempfile.TemporaryDirectory() as tmp:
+        plan = plan_campaign(Path(tmp), cube_stl, runs, template, openfoam="OpenFOAM test")
+        alone = plan_campaign(
+            Path(tmp) / "alone",
+            cube_stl,
+            runs,
+            template,
+            openfoam="OpenFOAM test",
+            share_meshes=False,
+        )
+    by_label = {p.run.label: p for p in plan.runs}
+    assert by_label["+x 1 m/s"].shared_directions is None
+    h = [p for p in plan.runs if p.run.kind == "oblique-h"]
+    computed = [p for p in h if p.mirror_of is None]
+    assert len(computed) == 2 and all(p.shared_directions == h[0].shared_directions for p in h)
+    assert len(h[0].shared_directions) == 2  # the two computed drift angles
+    v = [p for p in plan.runs if p.run.kind == "oblique-v"]
+    assert v[0].shared_directions == v[1].shared_directions != h[0].shared_directions
+    assert len(v[0].shared_directions) == 2  # no top/bottom symmetry: both α computed
+    # the shared mesh is part of what a run is: other ids than the one-mesh-a-run plan
+    ids = {p.run.label: p.id for p in alone.runs}
+    assert ids["+x 1 m/s"] == by_label["+x 1 m/s"].id
+    assert all(ids[p.run.label] != p.id for p in h + v)
+    task = plan.task(computed[0])
+    assert task.mesh_store == str(plan.directory / "meshes") and task.shared_directions

@@ -47,11 +47,12 @@ def test_shared_mesh_is_made_once_and_turning_the_inflow_gives_the_reflected_for
     dirs = np.array([_spec(b).flow_direction for b in (30.0, 60.0)])
     store = tmp_path / "meshes"
     results = {}
-    for beta in (30.0, 60.0):
+    for beta in (30.0, 60.0):  # cold starts (the warm start is the next test's)
         case = tmp_path / f"shared{beta:g}"
         write_body_case(case, _spec(beta), cube_stl, shared_directions=dirs)
-        results[beta] = run_case(case, timeout_s=600, mesh_store=store)
+        results[beta] = run_case(case, timeout_s=600, mesh_store=store, warm_start=False)
         assert results[beta].status.has_forces, results[beta].message
+        assert results[beta].warm_start_from is None
     # one mesh: the same meshing inputs, made by the first run and copied by the second
     assert mesh_key(tmp_path / "shared30") == mesh_key(tmp_path / "shared60")
     assert results[30.0].mesh["reused"] is False and results[60.0].mesh["reused"] is True
@@ -84,3 +85,50 @@ def test_a_different_direction_set_gives_a_different_mesh(tmp_path, cube_stl):
     write_body_case(tmp_path / "d", replace(_spec(30.0), mesh_level=1), cube_stl)
     keys = [mesh_key(tmp_path / n) for n in "abcd"]
     assert keys[0] == keys[1] and len(set(keys)) == 3
+
+
+def test_a_warm_start_from_the_neighbouring_angle_converges_sooner_to_the_same_force(
+    tmp_path, cube_stl, openfoam
+):
+    """β = 30° solved first; β = 60° once cold and once started from the 30° solution (its
+    velocity field turned by 30°): same force within the runs' spread, fewer iterations."""
+    dirs = np.array([_spec(b).flow_direction for b in (30.0, 60.0)])
+    store = tmp_path / "meshes"
+    write_body_case(tmp_path / "first", _spec(30.0), cube_stl, shared_directions=dirs)
+    first = run_case(tmp_path / "first", timeout_s=600, mesh_store=store)
+    assert first.status.name == "CONVERGED", first.message
+    runs = {}
+    for name, warm in (("cold", False), ("warm", True)):
+        write_body_case(tmp_path / name, _spec(60.0), cube_stl, shared_directions=dirs)
+        runs[name] = run_case(tmp_path / name, timeout_s=600, mesh_store=store, warm_start=warm)
+        assert runs[name].status.has_forces, runs[name].message
+    cold, warm = runs["cold"], runs["warm"]
+    assert cold.warm_start_from is None
+    assert warm.warm_start_from == str((tmp_path / "first").resolve())
+    assert (tmp_path / "warm" / "log.mapFields").is_file()
+    drag = float(np.hypot(*cold.statistics.mean[:2]))
+    band = cold.statistics.std[:3] + warm.statistics.std[:3] + 0.02 * drag
+    assert np.all(np.abs(warm.statistics.mean[:3] - cold.statistics.mean[:3]) <= band)
+    assert warm.iterations < cold.iterations, (warm.iterations, cold.iterations)
+
+
+def test_an_interrupted_mesh_store_entry_is_made_again(tmp_path, openfoam):
+    """A run killed while meshing leaves only a ``.partial`` folder: the next run meshes
+    (blockMesh runs), stores it complete, and the run after copies it (blockMesh does not)."""
+    from rovhydro.cfd import write_plate_case
+
+    water = load_vehicle(VEHICLE).fluid_properties
+    spec = RunSpec.along("+x", 1.0, water, stopping=StoppingRule(0.01, 5, 20))
+    store = tmp_path / "meshes"
+    cases = [tmp_path / n for n in ("a", "b")]
+    for case in cases:
+        write_plate_case(case, spec, (1.0, 0.5, 0.5), (10, 4, 5))
+    key = mesh_key(cases[0])
+    (store / f"{key}.partial-99999" / "polyMesh").mkdir(parents=True)  # the killed run's
+    first = run_case(cases[0], timeout_s=120, mesh_store=store, warm_start=False)
+    second = run_case(cases[1], timeout_s=120, mesh_store=store, warm_start=False)
+    assert first.status.has_forces and second.status.has_forces, (first.message, second.message)
+    assert (first.mesh["reused"], second.mesh["reused"]) == (False, True)
+    assert (cases[0] / "log.blockMesh").is_file() and not (cases[1] / "log.blockMesh").exists()
+    assert (store / key / "polyMesh" / "faces").is_file()
+    assert first.cells == second.cells == 10 * 4 * 5

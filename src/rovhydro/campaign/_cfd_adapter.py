@@ -130,4 +130,5 @@ def run_task(task: RunTask) -> dict:
         "log_path": _log_path(case, result.status, solver),
         "log_tail": result.log_tail,
         "mesh_audit": result.mesh_audit,
+        "warm_start_from": result.warm_start_from,
     }

@@ -76,6 +76,9 @@ class MeshPlan:
     # further wake boxes (origin, span, e1, e3) of a mesh shared by several flow directions
     extra_wakes: tuple = ()
     mesh_length_m: float | None = None  # flow length that sized the first cell (shared mesh)
+    # blockMesh multi-grading per axis, ((length fraction, cell fraction, expansion), ...):
+    # uniform cells over the refinement boxes, growing towards the far field (shared mesh)
+    grading: tuple | None = None
 
 
 def write_record(case: Path, record: dict) -> dict:
@@ -190,11 +193,36 @@ def _shared_plan(
     n_minus = np.rint((centre - lower) / h).astype(int)
     n_plus = np.rint((upper - centre) / h).astype(int)
     wakes = tuple((p.wake_origin, p.wake_span, p.wake_e1, p.wake_e3) for p in plans)
+    # the refinement boxes (near body, every wake) with a margin for the level transitions
+    corners = [np.array(own.body_lower) - 0.25 * max(p.flow_length_m for p in plans)]
+    corners.append(np.array(own.body_upper) + 0.25 * max(p.flow_length_m for p in plans))
+    for origin, span, e1, e3 in wakes:
+        e1, e3 = np.array(e1), np.array(e3)
+        axes = np.column_stack([e1, np.cross(e3, e1), e3])
+        for k in np.ndindex(2, 2, 2):
+            corners.append(np.array(origin) + axes @ (np.array(k) * np.array(span)))
+    corners = np.array(corners)
+    margin = (NEAR_LEVEL + 2) * h
+    core_minus = np.minimum(np.ceil((centre - corners.min(axis=0) + margin) / h), n_minus)
+    core_plus = np.minimum(np.ceil((corners.max(axis=0) - centre + margin) / h), n_plus)
+    grading, cells = [], []
+    for i in range(3):
+        lo_len, hi_len = (n_minus[i] - core_minus[i]) * h, (n_plus[i] - core_plus[i]) * h
+        n_lo, r_lo = _growth(lo_len, h)
+        n_hi, r_hi = _growth(hi_len, h)
+        segments = [(lo_len, n_lo, 1.0 / r_lo ** max(n_lo - 1, 0))] if n_lo else []
+        segments.append(
+            ((core_minus[i] + core_plus[i]) * h, int(core_minus[i] + core_plus[i]), 1.0)
+        )
+        segments += [(hi_len, n_hi, r_hi ** max(n_hi - 1, 0))] if n_hi else []
+        cells.append(sum(n for _, n, _ in segments))
+        grading.append(tuple((float(a), float(n), float(e)) for a, n, e in segments))
     return replace(
         own,
         lower=vector3(centre - n_minus * h),
         upper=vector3(centre + n_plus * h),
-        cells=tuple(int(a + b) for a, b in zip(n_minus, n_plus, strict=True)),
+        cells=tuple(int(c) for c in cells),
+        grading=tuple(grading),
         wake_origin=wakes[0][0],
         wake_span=wakes[0][1],
         wake_e1=wakes[0][2],
@@ -203,6 +231,25 @@ def _shared_plan(
         location_in_mesh=vector3(centre - n_minus * h + np.array([0.5137, 0.4719, 0.4523]) * h),
         mesh_length_m=max(p.flow_length_m for p in plans),
     )
+
+
+GROWTH_RATIO = 1.15  # cell to cell in the graded far field of a shared mesh
+
+
+def _growth(length_m: float, first_m: float) -> tuple[int, float]:
+    """Cells and cell-to-cell ratio (≤ :data:`GROWTH_RATIO`) that fill ``length_m`` with a
+    geometric series whose first cell is ``first_m``; (0, 1) for no length."""
+    if length_m <= 0.5 * first_m:
+        return 0, 1.0
+    n = max(
+        1, math.ceil(math.log1p(length_m * (GROWTH_RATIO - 1) / first_m) / math.log(GROWTH_RATIO))
+    )
+    lo, hi = 1.0, GROWTH_RATIO
+    for _ in range(60):  # bisection on h (r^n − 1)/(r − 1) = length
+        r = 0.5 * (lo + hi)
+        total = first_m * n if r == 1.0 else first_m * (r**n - 1) / (r - 1)
+        lo, hi = (r, hi) if total < length_m else (lo, r)
+    return n, 0.5 * (lo + hi)
 
 
 def _vec(a) -> tuple[float, ...]:
@@ -234,12 +281,22 @@ def _block_mesh(plan: MeshPlan) -> dict:
                 ", ", " "
             )
         )
+    grading = "(1 1 1)"
+    if plan.grading is not None:  # blockMesh multi-grading: ((length cells expansion) ...)
+        grading = (
+            "("
+            + " ".join(
+                "(" + " ".join(f"({a:.9g} {n:.9g} {e:.9g})" for a, n, e in axis) + ")"
+                for axis in plan.grading
+            )
+            + ")"
+        )
     return {
         "scale": 1,
         "vertices": [_vec(c) for c in corners],
         "blocks": [
             f"hex (0 1 2 3 4 5 6 7) ({plan.cells[0]} {plan.cells[1]} {plan.cells[2]}) "
-            "simpleGrading (1 1 1)"
+            f"simpleGrading {grading}"
         ],
         "edges": [],
         "boundary": boundary,

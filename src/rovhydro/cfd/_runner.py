@@ -12,7 +12,9 @@ identical meshing inputs (:func:`mesh_key`: the meshing dictionaries and surface
 run meshes under a file lock and keeps ``constant/polyMesh`` in ``DIR/<key>/``; every later run
 with the same key copies it (the oblique runs of one plane, whose cases are written with
 ``shared_directions``). An interrupted meshing leaves no entry, so a resumed campaign meshes
-again.
+again. A run on a stored mesh also starts warm: from the fields of the finished run on that
+mesh whose freestream is nearest its own (``mapFields -consistent``, the velocity turned by
+the angle between the two streams), and a finished run registers its solution there.
 """
 
 from __future__ import annotations
@@ -29,6 +31,8 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
+
+import numpy as np
 
 from ._case import CASE_RECORD
 from ._forces import (
@@ -64,6 +68,7 @@ class RunResult:
     timings_s: dict = field(default_factory=dict)
     history: ForceHistory | None = field(default=None, repr=False)
     mesh_audit: dict | None = None
+    warm_start_from: str | None = None  # the case whose solution started this run
 
     @property
     def cells(self) -> int | None:
@@ -81,6 +86,7 @@ class RunResult:
             "timings_s": self.timings_s,
             "log_tail": self.log_tail,
             "mesh_audit": self.mesh_audit,
+            "warm_start_from": self.warm_start_from,
         }
 
 
@@ -221,7 +227,7 @@ def mesh_key(case_dir: str | Path) -> str:
     record = json.loads((case / CASE_RECORD).read_text(encoding="utf-8"))
     digest = hashlib.sha256(json.dumps(record["steps"]).encode())
     files = [case / rel for rel in _MESH_INPUTS]
-    files += sorted((case / "constant" / "triSurface").glob("*"))
+    files += sorted((case / "constant" / "triSurface").glob("*.stl"))  # not the .eMesh made
     for f in files:
         if f.is_file():
             digest.update(f.relative_to(case).as_posix().encode() + b"\0" + f.read_bytes())
@@ -253,17 +259,104 @@ def _mesh_with_store(
         return key, False
 
 
+SOLVED = "solved"  # in a mesh store entry: one JSON per finished run on that mesh
+
+
+def _latest_time(case: Path) -> str | None:
+    """The latest written time folder after 0 of a (serial) case, or None."""
+    times = []
+    for d in case.iterdir() if case.is_dir() else ():
+        try:
+            value = float(d.name)
+        except ValueError:
+            continue
+        if d.is_dir() and value > 0 and (d / "U").is_file():
+            times.append((value, d.name))
+    return max(times)[1] if times else None
+
+
+def _turn(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The rotation matrix that turns unit vector ``a`` onto unit vector ``b`` (Rodrigues)."""
+    axis, c = np.cross(a, b), float(a @ b)
+    s = float(np.linalg.norm(axis))
+    if s < 1e-12:
+        if c > 0:
+            return np.eye(3)
+        # opposite: half a turn about any axis normal to a
+        normal = np.cross(a, [1.0, 0.0, 0.0] if abs(a[0]) < 0.9 else [0.0, 1.0, 0.0])
+        normal /= np.linalg.norm(normal)
+        return 2.0 * np.outer(normal, normal) - np.eye(3)
+    k = axis / s
+    cross = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    return np.eye(3) + s * cross + (1 - c) * cross @ cross
+
+
+def _warm_start(
+    case: Path, record: dict, entry: Path, env: dict, deadline: float, poll_s: float
+) -> str | None:
+    """Start ``case`` from the nearest finished solution on its mesh; that case, or None."""
+    own = np.asarray(record["spec"]["freestream"], dtype=float)
+    own /= np.linalg.norm(own)
+    best: tuple[float, Path, np.ndarray] | None = None
+    for f in sorted((entry / SOLVED).glob("*.json")):
+        info = json.loads(f.read_text(encoding="utf-8"))
+        source = Path(info["case"])
+        if source.resolve() == case.resolve() or _latest_time(source) is None:
+            continue
+        stream = np.asarray(info["freestream"], dtype=float)
+        stream /= np.linalg.norm(stream)
+        angle = float(np.arccos(np.clip(stream @ own, -1.0, 1.0)))
+        if best is None or angle < best[0]:
+            best = (angle, source, stream)
+    if best is None:
+        return None
+    _, source, stream = best
+    backup = case / "0.cold"
+    shutil.rmtree(backup, ignore_errors=True)
+    shutil.copytree(case / "0", backup)
+    args = ["mapFields", str(source.resolve()), "-consistent", "-sourceTime", "latestTime"]
+    code, log = _tool(case, args, "mapFields", env, deadline, poll_s)
+    text = log.read_text(encoding="utf-8", errors="replace")
+    try:
+        if code != 0 or "FOAM FATAL" in text:
+            raise RuntimeError(f"mapFields exit {code}")
+        from foamlib import FoamFieldFile
+
+        velocity = FoamFieldFile(case / "0" / "U")
+        values = np.asarray(velocity.internal_field, dtype=float)
+        velocity.internal_field = values @ _turn(stream, own).T
+    except Exception:  # noqa: BLE001 — a failed warm start is a cold start, never a failure
+        shutil.rmtree(case / "0")
+        backup.rename(case / "0")
+        return None
+    shutil.rmtree(backup)
+    return str(source)
+
+
+def _register_solution(case: Path, record: dict, entry: Path) -> None:
+    """Tell later runs on this mesh that ``case`` holds a finished solution."""
+    folder = entry / SOLVED
+    folder.mkdir(exist_ok=True)
+    name = hashlib.sha256(str(case.resolve()).encode()).hexdigest()[:16]
+    info = {"case": str(case.resolve()), "freestream": record["spec"]["freestream"]}
+    tmp = folder / f".{name}.tmp"
+    tmp.write_text(json.dumps(info), encoding="utf-8")
+    tmp.rename(folder / f"{name}.json")
+
+
 def run_case(
     case_dir: str | Path,
     n_procs: int = 1,
     timeout_s: float | None = None,
     poll_s: float = 1.0,
     mesh_store: str | Path | None = None,
+    warm_start: bool = True,
 ) -> RunResult:
     """Mesh and solve the case in ``case_dir`` (written by a ``write_*_case`` function).
 
     ``mesh_store``: a folder of meshes shared by cases with the same meshing inputs
-    (:func:`mesh_key`); None: the case meshes itself.
+    (:func:`mesh_key`); None: the case meshes itself. ``warm_start`` (with a mesh store and
+    one rank): start from the nearest finished solution on the same mesh.
 
     Returns a :class:`RunResult` whatever happens: its ``status`` is one of
     :class:`RunStatus` and failures keep the log tail of the tool that failed.
@@ -293,6 +386,9 @@ def run_case(
         result.mesh_audit = _audit(case, record, result.mesh)
         if result.mesh_audit is not None and result.mesh_audit["status"] != "ok":
             raise _Failure(RunStatus.MESH_LOST_GEOMETRY, result.mesh_audit["message"], log)
+        entry = None if reused is None else Path(mesh_store) / reused[0]
+        if entry is not None and warm_start and n_procs == 1:
+            result.warm_start_from = _warm_start(case, record, entry, env, deadline, poll_s)
         if n_procs > 1:
             code, log = _tool(
                 case, ["decomposePar", "-force"], "decomposePar", env, deadline, poll_s
@@ -346,12 +442,16 @@ def run_case(
             result.message = (
                 f"forces settled within {rule.tolerance:.1%} after {converged_at} iterations"
             )
+            if entry is not None and n_procs == 1:
+                _register_solution(case, record, entry)
         else:
             result.status = RunStatus.NOT_CONVERGED
             result.message = (
                 f"stopping rule not met in {result.iterations} iterations; mean ± "
                 f"std over the last {result.statistics.window} reported"
             )
+        if result.warm_start_from is not None:
+            result.message += f"; started from the solution of {result.warm_start_from}"
         result.log_tail = log_tail(log, 10)
     except _Failure as failure:
         result.status, result.message, result.log_tail = (
