@@ -1,32 +1,74 @@
 """Cost of `characterize --fidelity quick` per kind of run (issue 11: quick ≤ 30 min on 2 cores).
 
-Reads the campaign store of a characterization folder (``DIR/campaign``) and prints, per kind
-of run (straight, oblique-h, oblique-v, rotation, grid): runs computed and mirrored, cells,
-iterations and wall time (mean and sum), and the total CFD wall time against the 30-minute
-budget. With ``--ranks`` it also measures one case on 2 ranks against two cases on 1 rank each
-(the throughput comparison behind the default executor), on the first straight run's case.
+One command for the whole measurement (run it on an idle machine; it takes the quick's own
+time plus about 15 minutes uncontended for the comparison)::
 
-The machine is shared: wall times include waiting for a core (the logs' ``ClockTime`` against
-``ExecutionTime`` shows it), so read the ratios, not the absolute times.
+    python bench/quick_cost.py OUT --run --compare
 
-    python bench/quick_cost.py DIR [--ranks]
-    python bench/quick_cost.py OUT --sample [--vehicle V.toml]   # one run per kind, then the
-                                                                # whole matrix extrapolated
+``--run`` runs ``rovhydro characterize examples/sjtu-4500m-model.toml --fidelity quick
+--experiment examples/data/seed001_table6.csv --out OUT`` (the default executor) and times it
+end to end; then, and without ``--run`` for an existing OUT, it prints per kind of run
+(straight, grid, oblique-h, oblique-v, rotation): runs computed and mirrored, mean cells,
+mean iterations, mean meshing / solve / wall time per run, meshes reused from a plane's shared
+mesh, warm starts, and the CFD total against the 30-minute budget.
+
+``--compare`` measures the changes against the path before them in this process, on pairs of
+runs of the quick matrix at the quick mesh level (in ``OUT/bench-compare``):
+
+1. executor: the same two straight runs (+x, +y) one at a time on 2 ranks (the old default,
+   ``LocalExecutor(1, 2)``) and two at a time on 1 rank each (``LocalExecutor(2, 1)``);
+2. shared mesh and warm start: the computed drift angles of the quick (five), each on its
+   own mesh from a cold start (the old path), and on the plane's shared mesh, started from
+   the nearest finished solution; the forces of the two paths are printed side by side.
+
+The rotation runs' old stopping rule (forces scaled by the largest force only) is compared on
+the histories of the runs in OUT: the iteration at which each rule first holds.
+
+The machine's load inflates wall times: the solver logs' ``ClockTime`` against
+``ExecutionTime`` shows it, and the summary prints both.
 """
 
 from __future__ import annotations
 
 import argparse
-import shutil
+import json
+import re
 import subprocess
+import sys
 import time
 from collections import defaultdict
 from pathlib import Path
 
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[1]
+VEHICLE = REPO / "examples" / "sjtu-4500m-model.toml"
+TABLE6 = REPO / "examples" / "data" / "seed001_table6.csv"
 BUDGET_S = 30 * 60
 
 
+def _result(record) -> dict:
+    """The worker's result.json of a store record (timings, mesh reuse, warm start)."""
+    if not record.case_dir:
+        return {}
+    path = Path(record.case_dir).parent / "result.json"
+    try:
+        return json.loads(path.read_text(encoding="utf-8"))
+    except (FileNotFoundError, ValueError):
+        return {}
+
+
+def _solver_times(case: Path) -> tuple[float, float]:
+    """The solver's last ``ExecutionTime`` (CPU) and ``ClockTime`` [s] from its log."""
+    for log in sorted(case.glob("log.*Foam")):
+        found = re.findall(r"ExecutionTime = ([\d.]+) s\s+ClockTime = ([\d.]+) s", log.read_text())
+        if found:
+            return float(found[-1][0]), float(found[-1][1])
+    return 0.0, 0.0
+
+
 def summarise(folder: Path) -> float:
+    """Print the per-kind table of the campaign in ``folder/campaign``; the CFD wall sum [s]."""
     from rovhydro.campaign import STORE_NAME, ResultStore
 
     with ResultStore(folder / "campaign" / STORE_NAME, create=False) as store:
@@ -38,184 +80,208 @@ def summarise(folder: Path) -> float:
     for r in latest.values():
         kinds[r.kind].append(r)
     print(
-        f"{'kind':10s} {'runs':>4} {'mirr':>4} {'cells':>8} {'iters':>6} {'wall/run s':>10} "
-        f"{'wall s':>8}  statuses"
+        f"{'kind':10s} {'runs':>4} {'mirr':>4} {'cells':>8} {'iters':>6} {'mesh s':>7} "
+        f"{'solve s':>7} {'wall/run':>8} {'wall s':>7} {'cpu s':>7} {'reused':>6} {'warm':>4}"
+        "  statuses"
     )
-    total = 0.0
+    total = cpu_total = 0.0
     for kind, rows in kinds.items():
         computed = [r for r in rows if r.mirror_of is None]
+        results = [_result(r) for r in computed]
         cells = [r.cells for r in computed if r.cells]
         iters = [r.iterations for r in computed if r.iterations]
         walls = [r.wall_s for r in computed if r.wall_s]
+        mesh = [x.get("timings_s", {}).get("meshing", 0.0) for x in results]
+        solve = [x.get("timings_s", {}).get("solve", 0.0) for x in results]
+        cpu = [
+            m + _solver_times(Path(r.case_dir))[0]
+            for m, r in zip(mesh, computed, strict=True)
+            if r.case_dir
+        ]
+        reused = sum(bool((x.get("mesh") or {}).get("reused")) for x in results)
+        warm = sum(x.get("warm_start_from") is not None for x in results)
         total += sum(walls)
-        statuses = defaultdict(int)
+        cpu_total += sum(cpu)
+        statuses: dict[str, int] = defaultdict(int)
         for r in rows:
             statuses[r.status.value] += 1
+
+        def mean(values):
+            return sum(values) / len(values) if values else 0.0
+
         print(
-            f"{kind:10s} {len(computed):4d} {len(rows) - len(computed):4d} "
-            f"{(sum(cells) / len(cells) if cells else 0):8.0f} "
-            f"{(sum(iters) / len(iters) if iters else 0):6.0f} "
-            f"{(sum(walls) / len(walls) if walls else 0):10.0f} {sum(walls):8.0f}  "
+            f"{kind:10s} {len(computed):4d} {len(rows) - len(computed):4d} {mean(cells):8.0f} "
+            f"{mean(iters):6.0f} {mean(mesh):7.0f} {mean(solve):7.0f} {mean(walls):8.0f} "
+            f"{sum(walls):7.0f} {sum(cpu):7.0f} {reused:6d} {warm:4d}  "
             + ", ".join(f"{k} {v}" for k, v in statuses.items())
         )
     print(
-        f"CFD wall time {total:.0f} s = {total / 60:.1f} min of the {BUDGET_S / 60:.0f}-min "
-        f"budget (ratio {total / BUDGET_S:.2f}; runs one after another as recorded)"
+        f"CFD wall time summed over runs {total:.0f} s ({total / 60:.1f} min; two runs at a "
+        f"time: about {total / 120:.1f} min elapsed); meshing + solver CPU {cpu_total:.0f} s "
+        f"(the uncontended floor, two at a time: {cpu_total / 120:.1f} min); budget "
+        f"{BUDGET_S / 60:.0f} min"
     )
+    _stopping_rules(list(latest.values()))
     return total
 
 
-def ranks(folder: Path) -> None:
-    """One case on 2 ranks against two copies of it on 1 rank each, at the same time."""
-    from rovhydro.campaign import STORE_NAME, ResultStore
-    from rovhydro.cfd import openfoam_environment
+def _stopping_rules(records) -> None:
+    """Rotation runs: the iteration at which the old (forces only) and the new rule hold."""
+    from rovhydro.cfd import StoppingRule
+    from rovhydro.cfd._forces import read_forces
 
-    with ResultStore(folder / "campaign" / STORE_NAME, create=False) as store:
-        straight = next(r for r in store.records() if r.kind == "straight" and r.case_dir)
-    source = Path(straight.case_dir)
-    work = folder / "bench-ranks"
-    shutil.rmtree(work, ignore_errors=True)
-    env = openfoam_environment()
-    cases = []
-    for name in ("np2", "np1a", "np1b"):
-        case = work / name
-        shutil.copytree(source / "system", case / "system")
-        shutil.copytree(source / "constant", case / "constant")
-        shutil.copytree(source / "0", case / "0") if (source / "0").is_dir() else None
-        control = (case / "system" / "controlDict").read_text()
-        control = control.replace("stopAt", "stopAt endTime; //", 1)
-        (case / "system" / "controlDict").write_text(control)
-        for d in case.glob("processor*"):
-            shutil.rmtree(d)
-        cases.append(case)
-    iterations = 60
+    rows = []
+    for r in records:
+        if r.kind != "rotation" or r.mirror_of is not None or not r.case_dir:
+            continue
+        case = Path(r.case_dir)
+        try:
+            record = json.loads((case / "rovhydro-case.json").read_text(encoding="utf-8"))
+            h = read_forces(case)
+        except (FileNotFoundError, ValueError):
+            continue
+        rule, length = StoppingRule(**record["spec"]["stopping"]), record["reference_length_m"]
 
-    def solver(case: Path, np: int):
-        text = (case / "system" / "controlDict").read_text()
-        import re
-
-        text = re.sub(r"^endTime\s+[^;]+;", f"endTime {iterations};", text, flags=re.M)
-        (case / "system" / "controlDict").write_text(text)
-        if np == 1:
-            return subprocess.Popen(
-                ["simpleFoam"],
-                cwd=case,
-                env=env,
-                stdout=subprocess.DEVNULL,
-                stderr=subprocess.STDOUT,
+        rows.append(
+            (
+                r.label,
+                len(h),
+                _first_stop(h, rule, length, False),
+                _first_stop(h, rule, length, True),
             )
-        subprocess.run(
-            ["decomposePar", "-force"], cwd=case, env=env, capture_output=True, check=True
         )
-        return subprocess.Popen(
-            ["mpirun", "--allow-run-as-root", "-np", "2", "simpleFoam", "-parallel"],
-            cwd=case,
-            env=env,
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.STDOUT,
-        )
+    if rows:
+        print("rotation runs: iterations run, and where the old / new stopping rule first holds")
+        for label, n, old, new in rows:
+            print(f"  {label:12s} {n:4d}  old {old or f'> {n}'}  new {new or f'> {n}'}")
 
+
+def _first_stop(h, rule, length: float, with_moments: bool) -> int | None:
+    """The first iteration at which the stopping rule holds on history ``h`` (old rule:
+    forces scaled by the largest force; new: by the largest of force and moment / L)."""
+    from rovhydro.cfd._forces import ForceHistory, moving_average_change
+
+    for n in range(2 * rule.window, len(h) + 1):
+        sub = ForceHistory(h.iteration[:n], h.pressure[:n], h.viscous[:n], h.total[:n])
+        mean = sub.total[-rule.window :].mean(axis=0)
+        scale = float(np.max(np.abs(mean[:3])))
+        if with_moments:
+            scale = max(scale, float(np.max(np.abs(mean[3:]))) / length)
+        tol = rule.tolerance * np.array([scale] * 3 + [scale * length] * 3)
+        if np.all(moving_average_change(sub, rule.window) < tol):
+            return n
+    return None
+
+
+def run_quick(out: Path) -> float:
+    """`rovhydro characterize` quick on the example, end to end; its wall time [s]."""
     start = time.monotonic()
-    solver(cases[0], 2).wait()
-    one_on_two = time.monotonic() - start
-    start = time.monotonic()
-    for p in [solver(cases[1], 1), solver(cases[2], 1)]:
-        p.wait()
-    two_on_one = time.monotonic() - start
+    command = [
+        sys.executable,
+        "-m",
+        "rovhydro.cli",
+        "characterize",
+        str(VEHICLE),
+        "--fidelity",
+        "quick",
+        "--experiment",
+        str(TABLE6),
+        "--out",
+        str(out),
+    ]
+    code = subprocess.run(command, check=False).returncode
+    wall = time.monotonic() - start
     print(
-        f"{iterations} iterations of {source.name}: one case on 2 ranks {one_on_two:.0f} s; "
-        f"two cases on 1 rank each, side by side, {two_on_one:.0f} s for both → throughput "
-        f"ratio (2 × 1-rank)/(1 × 2-rank) = {2 * one_on_two / two_on_one:.2f} "
-        "(> 1: two single-rank runs at a time are faster)"
+        f"characterize quick (exit {code}): {wall:.0f} s = {wall / 60:.1f} min end to end, "
+        f"ratio to the 30-min budget {wall / BUDGET_S:.2f}"
     )
+    return wall
 
 
-def sample(out: Path, vehicle_toml: Path) -> None:
-    """Run one run of each kind of the quick matrix at the quick mesh level (the first
-    straight, oblique-h, oblique-v and rotation run) and extrapolate to the whole matrix."""
-    from rovhydro.campaign import (
-        STORE_NAME,
-        LocalExecutor,
-        ResultStore,
-        plan_campaign,
-        run_campaign,
-    )
+def _pair_campaign(folder: Path, runs, template, stl, executor, share: bool) -> tuple[float, list]:
+    from rovhydro.campaign import STORE_NAME, ResultStore, plan_campaign, run_campaign
+
+    plan = plan_campaign(folder, stl, runs, template, share_meshes=share)
+    start = time.monotonic()
+    run_campaign(plan, executor)
+    wall = time.monotonic() - start
+    with ResultStore(folder / STORE_NAME, create=False) as store:
+        records = store.records([p.id for p in plan.runs])
+    return wall, records
+
+
+def compare(out: Path) -> None:
+    """The old path against the new on pairs of quick runs (see the module docstring)."""
+    import shutil
+
+    from rovhydro.campaign import LocalExecutor
     from rovhydro.characterize import campaign_runs, fidelity
     from rovhydro.characterize._forces import cfd_template
+    from rovhydro.characterize._surfaces import write_geometry
     from rovhydro.spec import load_vehicle
 
-    vehicle = load_vehicle(vehicle_toml)
+    work = out / "bench-compare"
+    shutil.rmtree(work, ignore_errors=True)
+    work.mkdir(parents=True)
+    vehicle = load_vehicle(VEHICLE)
     fid = fidelity("quick")
+    write_geometry(vehicle, work, fid.cfd_case)
+    stl = work / "vehicle.stl"
     runs = campaign_runs(fid)
-    first = {}
-    for r in runs:
-        first.setdefault(r.kind, r)
-    stl = out / "vehicle-case3.stl"
-    if not stl.is_file():
-        from rovhydro.characterize._surfaces import write_geometry
-
-        out.mkdir(parents=True, exist_ok=True)
-        write_geometry(vehicle, out, fid.cfd_case)
-    plan = plan_campaign(out / "campaign", stl, list(first.values()), cfd_template(vehicle, fid, 1))
-    run_campaign(plan, LocalExecutor(1, 1))
-    with ResultStore(out / "campaign" / STORE_NAME, create=False) as store:
-        records = {r.kind: r for r in store.records([p.id for p in plan.runs])}
-    from rovhydro.campaign import mirror_pairs
-
-    computed = [r for i, r in enumerate(runs) if i not in mirror_pairs(runs, True, (0, 0, 0))]
-    total = cpu_total = 0.0
-    print(
-        f"{'kind':10s} {'in matrix':>9} {'cells':>8} {'iters':>6} {'wall/run s':>10} "
-        f"{'solver CPU s':>12} {'solver clock s':>14}"
-    )
-    for kind, record in records.items():
-        n = sum(r.kind == kind for r in computed)
-        cpu, clock = _solver_times(Path(record.case_dir or ""))
-        wall = record.wall_s or 0.0
-        total += n * wall
-        # uncontended estimate: the wall time with the solver's wait for a core removed
-        cpu_total += n * (wall - clock + cpu)
+    straight = [r for r in runs if r.kind == "straight" and r.label in ("+x 1 m/s", "+y 1 m/s")]
+    drift = [r for r in runs if r.kind == "oblique-h" and r.nu[1] > 0]  # the computed side
+    # 1. executor: the same pair, one at a time on 2 ranks against two at a time on 1 rank
+    walls = {}
+    for jobs, ranks in ((1, 2), (2, 1)):
+        template = cfd_template(vehicle, fid, ranks)
+        walls[jobs, ranks], records = _pair_campaign(
+            work / f"exec-{jobs}x{ranks}", straight, template, stl, LocalExecutor(jobs, ranks), True
+        )
         print(
-            f"{kind:10s} {n:9d} {record.cells or 0:8d} {record.iterations or 0:6d} "
-            f"{wall:10.0f} {cpu:12.0f} {clock:14.0f}"
+            f"executor {jobs}×{ranks}: {walls[jobs, ranks]:.0f} s for "
+            + ", ".join(f"{r.label} ({r.cells} cells, {r.iterations} it)" for r in records)
         )
     print(
-        f"quick matrix ({len(computed)} computed runs): measured here, one at a time on 1 rank, "
-        f"about {total / 60:.0f} min, two at a time on 2 cores about {total / 120:.0f} min; "
-        f"without the wait for a core (solver ClockTime → ExecutionTime) about "
-        f"{cpu_total / 120:.0f} min two at a time (budget {BUDGET_S / 60:.0f} min)"
+        f"executor ratio (1×2)/(2×1) = {walls[1, 2] / walls[2, 1]:.2f} "
+        "(> 1: two single-rank runs at a time are faster)"
     )
-
-
-def _solver_times(case: Path) -> tuple[float, float]:
-    """The solver's last ``ExecutionTime`` (CPU) and ``ClockTime`` [s] from its log."""
-    import re
-
-    for log in (case / "log.simpleFoam", case / "log.SRFSimpleFoam"):
-        if log.is_file():
-            found = re.findall(
-                r"ExecutionTime = ([\d.]+) s\s+ClockTime = ([\d.]+) s", log.read_text()
+    # 2. shared mesh + warm start against own meshes, cold: the computed drift angles of the
+    # quick (their mirrors are free either way), two at a time on 1 rank each
+    template = cfd_template(vehicle, fid, 1)
+    paths = {}
+    for name, share in (("own meshes, cold", False), ("shared, warm", True)):
+        folder = work / ("shared-mesh" if share else "own-meshes")
+        paths[name] = _pair_campaign(folder, drift, template, stl, LocalExecutor(2, 1), share)
+        wall, rows = paths[name]
+        print(f"{name}: {wall:.0f} s for {len(rows)} drift runs")
+        for r in rows:
+            extra = _result(r)
+            print(
+                f"  {r.label:22s} {r.cells or 0:7d} cells {r.iterations or 0:4d} it "
+                f"{r.wall_s or 0:5.0f} s  reused {bool((extra.get('mesh') or {}).get('reused'))!s:5s}"
+                f" warm {extra.get('warm_start_from') is not None!s:5s} "
+                + (
+                    f"X {r.forces[0]:8.1f} Y {r.forces[1]:8.1f} N {r.forces[5]:8.1f}"
+                    if r.has_forces
+                    else r.status.value
+                )
             )
-            if found:
-                return float(found[-1][0]), float(found[-1][1])
-    return 0.0, 0.0
+    old, new = paths["own meshes, cold"][0], paths["shared, warm"][0]
+    print(f"shared-mesh ratio old/new = {old / new:.2f} (> 1: the shared mesh is faster)")
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("folder", type=Path)
-    parser.add_argument("--ranks", action="store_true")
-    parser.add_argument("--sample", action="store_true")
-    parser.add_argument(
-        "--vehicle", type=Path, default=Path(__file__).parents[1] / "examples/sjtu-4500m-model.toml"
-    )
+    parser.add_argument("--run", action="store_true", help="run the quick end to end first")
+    parser.add_argument("--compare", action="store_true", help="old path against the new")
     args = parser.parse_args()
-    if args.sample:
-        sample(args.folder, args.vehicle)
-        return
-    summarise(args.folder)
-    if args.ranks:
-        ranks(args.folder)
+    if args.run:
+        run_quick(args.folder)
+    if (args.folder / "campaign").is_dir():
+        summarise(args.folder)
+    if args.compare:
+        compare(args.folder)
 
 
 if __name__ == "__main__":
