@@ -10,6 +10,7 @@ per cent.
 
 from __future__ import annotations
 
+import json
 from dataclasses import replace
 from pathlib import Path
 
@@ -72,16 +73,17 @@ def test_shared_mesh_is_made_once_and_turning_the_inflow_gives_the_mirrored_forc
 def test_a_warm_start_from_the_neighbouring_angle_converges_sooner_to_the_same_force(
     tmp_path, box_stl, openfoam
 ):
-    """β = +20° solved first; β = −20° once cold and once started from the +20° solution
-    (its velocity field turned by 40°): the same force within the runs' spread, in fewer
-    iterations."""
+    """β = 30° solved first; β = 20° started from it (its velocity field turned by 10°) and
+    once cold: the same force within the runs' spread, in fewer iterations (measured: 67
+    against 76)."""
+    dirs = _directions((30.0, 20.0))
     store = tmp_path / "meshes"
-    write_body_case(tmp_path / "first", _spec(20.0), box_stl, shared_directions=_directions())
+    write_body_case(tmp_path / "first", _spec(30.0), box_stl, shared_directions=dirs)
     first = run_case(tmp_path / "first", timeout_s=900, mesh_store=store)
     assert first.status.name == "CONVERGED", first.message
     runs = {}
-    for name, warm in (("warm", True), ("cold", False)):  # warm first: its only source is +20°
-        write_body_case(tmp_path / name, _spec(-20.0), box_stl, shared_directions=_directions())
+    for name, warm in (("warm", True), ("cold", False)):  # warm first: its only source is 30°
+        write_body_case(tmp_path / name, _spec(20.0), box_stl, shared_directions=dirs)
         runs[name] = run_case(tmp_path / name, timeout_s=900, mesh_store=store, warm_start=warm)
         assert runs[name].status.has_forces, runs[name].message
     cold, warm = runs["cold"], runs["warm"]
@@ -93,6 +95,24 @@ def test_a_warm_start_from_the_neighbouring_angle_converges_sooner_to_the_same_f
     band = cold.statistics.std[:2] + warm.statistics.std[:2] + 0.02 * drag
     assert np.all(np.abs(warm.statistics.mean[:2] - cold.statistics.mean[:2]) <= band)
     assert warm.iterations < cold.iterations, (warm.iterations, cold.iterations)
+
+
+def test_no_warm_start_from_a_stream_turned_too_far(tmp_path):
+    """A finished solution 40° away (measured: 100 iterations warm against 75 cold) is not
+    used: the run starts cold, and nothing is mapped."""
+    from rovhydro.cfd import _runner
+
+    entry = tmp_path / "entry"
+    (entry / _runner.SOLVED).mkdir(parents=True)
+    source = tmp_path / "source"
+    (source / "80").mkdir(parents=True)
+    (source / "80" / "U").write_text("")
+    stream40 = -np.array(_spec(-20.0).velocity)
+    info = {"case": str(source), "freestream": stream40.tolist()}
+    (entry / _runner.SOLVED / "a.json").write_text(json.dumps(info))
+    record = {"spec": {"freestream": (-np.array(_spec(20.0).velocity)).tolist()}}
+    assert _runner._warm_start(tmp_path / "target", record, entry, {}, 0.0, 0.1) is None
+    assert not (tmp_path / "target").exists()  # no backup made, no mapFields log
 
 
 def test_a_different_direction_set_gives_a_different_mesh(tmp_path, box_stl):

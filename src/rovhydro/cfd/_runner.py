@@ -13,8 +13,9 @@ run meshes under a file lock and keeps ``constant/polyMesh`` in ``DIR/<key>/``; 
 with the same key copies it (the oblique runs of one plane, whose cases are written with
 ``shared_directions``). An interrupted meshing leaves no entry, so a resumed campaign meshes
 again. A run on a stored mesh also starts warm: from the fields of the finished run on that
-mesh whose freestream is nearest its own (``mapFields -consistent``, the velocity turned by
-the angle between the two streams), and a finished run registers its solution there.
+mesh whose freestream is nearest its own, if within :data:`WARM_START_MAX_DEG`
+(``mapFields -consistent``, the velocity turned by the angle between the two streams), and a
+converged run registers its solution there.
 """
 
 from __future__ import annotations
@@ -260,6 +261,10 @@ def _mesh_with_store(
 
 
 SOLVED = "solved"  # in a mesh store entry: one JSON per finished run on that mesh
+# a warm start from a stream turned further than this costs iterations instead of saving
+# them (the seed-001 box at level 0: 10° apart 67 against 75 iterations cold, 40° apart
+# 100 against 75; docs/campaign.md "Warm starts")
+WARM_START_MAX_DEG = 15.0
 
 
 def _latest_time(case: Path) -> str | None:
@@ -294,7 +299,8 @@ def _turn(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def _warm_start(
     case: Path, record: dict, entry: Path, env: dict, deadline: float, poll_s: float
 ) -> str | None:
-    """Start ``case`` from the nearest finished solution on its mesh; that case, or None."""
+    """Start ``case`` from the nearest finished solution on its mesh within
+    :data:`WARM_START_MAX_DEG` of its stream; that case, or None."""
     own = np.asarray(record["spec"]["freestream"], dtype=float)
     own /= np.linalg.norm(own)
     best: tuple[float, Path, np.ndarray] | None = None
@@ -306,6 +312,8 @@ def _warm_start(
         stream = np.asarray(info["freestream"], dtype=float)
         stream /= np.linalg.norm(stream)
         angle = float(np.arccos(np.clip(stream @ own, -1.0, 1.0)))
+        if angle > np.radians(WARM_START_MAX_DEG):
+            continue
         if best is None or angle < best[0]:
             best = (angle, source, stream)
     if best is None:
