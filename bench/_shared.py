@@ -64,8 +64,9 @@ def characterize_parser(description: str, out: str) -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(description=description)
     parser.add_argument("--out", type=Path, default=Path(tempfile.gettempdir()) / out)
     parser.add_argument("--fidelity", default="quick")
-    parser.add_argument("--jobs", type=int, default=1, help="CFD runs at once")
-    parser.add_argument("--np", type=int, default=2, help="MPI ranks per CFD run")
+    # characterize's default executor: two runs at a time on 1 rank each (docs/campaign.md)
+    parser.add_argument("--jobs", type=int, default=2, help="CFD runs at once")
+    parser.add_argument("--np", type=int, default=1, help="MPI ranks per CFD run")
     return parser
 
 
