@@ -169,3 +169,42 @@ def test_rotation_about_z_gives_a_yaw_moment_opposing_r_and_a_negative_nr_r(cube
     case = plan.run_dir(records[0].id) / "case"
     assert "cellZone" in (case / "constant" / "MRFProperties").read_text()
     assert "rotating" in (case / "log.topoSet").read_text()
+
+
+def test_oblique_runs_of_a_plane_mesh_once_and_resume_without_rerunning(cube_stl, tmp_path):
+    """Three drift angles of the tiny cube, two at a time: one snappyHexMesh for the three
+    (one store entry), the same cell count in each, and a second start skips all three."""
+    from rovhydro.campaign import (
+        LocalExecutor,
+        oblique_horizontal_matrix,
+        plan_campaign,
+        run_campaign,
+    )
+    from rovhydro.cfd import Domain, RunSpec, StoppingRule
+    from rovhydro.spec import Fluid
+
+    template = RunSpec(
+        (1.0, 0.0, 0.0),
+        Fluid.fresh(16),
+        mesh_level=0,
+        n_layers=0,
+        domain=Domain(2, 4, 3, 3),
+        stopping=StoppingRule(tolerance=1e-6, window=10, max_iterations=30),
+    )
+    runs = oblique_horizontal_matrix([1.0], [20.0, 50.0, 80.0], mesh_level=0)
+    plan = plan_campaign(tmp_path / "oblique", cube_stl, runs, template, poll_s=0.2)
+    progress = run_campaign(plan, LocalExecutor(2, cores=2))
+    assert progress.done == 3, progress.log
+    entries = [p for p in (plan.directory / "meshes").iterdir() if p.is_dir()]
+    assert len(entries) == 1 and (entries[0] / "polyMesh" / "owner").is_file()
+    cases = [plan.run_dir(p.id) / "case" for p in plan.runs]
+    assert sum((case / "log.snappyHexMesh").is_file() for case in cases) == 1
+    assert sum((case / "log.meshStore").is_file() for case in cases) == 3
+    with ResultStore(plan.store_path, create=False) as store:
+        records = store.records()
+    assert len({r.cells for r in records}) == 1
+    # the drag turns with the inflow: Y grows with β (v = −U sin β < 0 pushes +Y)
+    y = [r.forces[1] for r in sorted(records, key=lambda r: -r.nu[1])]
+    assert 0 < y[0] < y[1] < y[2], y
+    again = run_campaign(plan, LocalExecutor(2, cores=2))
+    assert again.skipped == 3 and again.done == 3
