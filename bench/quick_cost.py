@@ -98,7 +98,7 @@ def summarise(folder: Path) -> float:
             for m, r in zip(mesh, computed, strict=True)
             if r.case_dir
         ]
-        reused = sum(bool((x.get("mesh") or {}).get("reused")) for x in results)
+        reused = sum(bool(x.get("mesh_reused")) for x in results)
         warm = sum(x.get("warm_start_from") is not None for x in results)
         total += sum(walls)
         cpu_total += sum(cpu)
@@ -210,8 +210,29 @@ def _pair_campaign(folder: Path, runs, template, stl, executor, share: bool) -> 
     return wall, records
 
 
-def compare(out: Path) -> None:
-    """The old path against the new on pairs of quick runs (see the module docstring)."""
+def _print_runs(name: str, wall: float, rows) -> None:
+    """One line per run of a compared path: cells, iterations, wall, mesh reuse, forces."""
+    print(f"{name}: {wall:.0f} s for {len(rows)} drift runs")
+    for r in rows:
+        extra = _result(r)
+        print(
+            f"  {r.label:22s} {r.cells or 0:7d} cells {r.iterations or 0:4d} it "
+            f"{r.wall_s or 0:5.0f} s  reused {bool(extra.get('mesh_reused'))!s:5s}"
+            f" warm {extra.get('warm_start_from') is not None!s:5s} "
+            + (
+                f"X {r.forces[0]:8.1f} Y {r.forces[1]:8.1f} N {r.forces[5]:8.1f}"
+                if r.has_forces
+                else r.status.value
+            )
+        )
+
+
+def compare(out: Path, overrides: dict | None = None, executors: bool = True) -> None:
+    """The old path against the new on pairs of quick runs (see the module docstring).
+
+    ``overrides``: Fidelity settings changed for a smoke run (e.g. a coarser mesh level);
+    ``executors=False`` skips the 2-rank comparison.
+    """
     import shutil
 
     from rovhydro.campaign import LocalExecutor
@@ -224,7 +245,7 @@ def compare(out: Path) -> None:
     shutil.rmtree(work, ignore_errors=True)
     work.mkdir(parents=True)
     vehicle = load_vehicle(VEHICLE)
-    fid = fidelity("quick")
+    fid = fidelity("quick").with_overrides(**(overrides or {}))
     write_geometry(vehicle, work, fid.cfd_case)
     stl = work / "vehicle.stl"
     runs = campaign_runs(fid)
@@ -232,7 +253,7 @@ def compare(out: Path) -> None:
     drift = [r for r in runs if r.kind == "oblique-h" and r.nu[1] > 0]  # the computed side
     # 1. executor: the same pair, one at a time on 2 ranks against two at a time on 1 rank
     walls = {}
-    for jobs, ranks in ((1, 2), (2, 1)):
+    for jobs, ranks in ((1, 2), (2, 1)) if executors else ():
         template = cfd_template(vehicle, fid, ranks)
         walls[jobs, ranks], records = _pair_campaign(
             work / f"exec-{jobs}x{ranks}", straight, template, stl, LocalExecutor(jobs, ranks), True
@@ -241,10 +262,11 @@ def compare(out: Path) -> None:
             f"executor {jobs}×{ranks}: {walls[jobs, ranks]:.0f} s for "
             + ", ".join(f"{r.label} ({r.cells} cells, {r.iterations} it)" for r in records)
         )
-    print(
-        f"executor ratio (1×2)/(2×1) = {walls[1, 2] / walls[2, 1]:.2f} "
-        "(> 1: two single-rank runs at a time are faster)"
-    )
+    if walls:
+        print(
+            f"executor ratio (1×2)/(2×1) = {walls[1, 2] / walls[2, 1]:.2f} "
+            "(> 1: two single-rank runs at a time are faster)"
+        )
     # 2. shared mesh + warm start against own meshes, cold: the computed drift angles of the
     # quick (their mirrors are free either way), two at a time on 1 rank each
     template = cfd_template(vehicle, fid, 1)
@@ -252,20 +274,7 @@ def compare(out: Path) -> None:
     for name, share in (("own meshes, cold", False), ("shared, warm", True)):
         folder = work / ("shared-mesh" if share else "own-meshes")
         paths[name] = _pair_campaign(folder, drift, template, stl, LocalExecutor(2, 1), share)
-        wall, rows = paths[name]
-        print(f"{name}: {wall:.0f} s for {len(rows)} drift runs")
-        for r in rows:
-            extra = _result(r)
-            print(
-                f"  {r.label:22s} {r.cells or 0:7d} cells {r.iterations or 0:4d} it "
-                f"{r.wall_s or 0:5.0f} s  reused {bool((extra.get('mesh') or {}).get('reused'))!s:5s}"
-                f" warm {extra.get('warm_start_from') is not None!s:5s} "
-                + (
-                    f"X {r.forces[0]:8.1f} Y {r.forces[1]:8.1f} N {r.forces[5]:8.1f}"
-                    if r.has_forces
-                    else r.status.value
-                )
-            )
+        _print_runs(name, *paths[name])
     old, new = paths["own meshes, cold"][0], paths["shared, warm"][0]
     print(f"shared-mesh ratio old/new = {old / new:.2f} (> 1: the shared mesh is faster)")
 
@@ -275,13 +284,17 @@ def main() -> None:
     parser.add_argument("folder", type=Path)
     parser.add_argument("--run", action="store_true", help="run the quick end to end first")
     parser.add_argument("--compare", action="store_true", help="old path against the new")
+    parser.add_argument("--level", type=int, help="smoke run: this mesh level in --compare")
+    parser.add_argument("--max-iterations", type=int, help="smoke run: iteration limit")
+    parser.add_argument("--no-ranks", action="store_true", help="--compare without 2 ranks")
     args = parser.parse_args()
     if args.run:
         run_quick(args.folder)
     if (args.folder / "campaign").is_dir():
         summarise(args.folder)
     if args.compare:
-        compare(args.folder)
+        smoke = {"mesh_level": args.level, "max_iterations": args.max_iterations}
+        compare(args.folder, smoke, executors=not args.no_ranks)
 
 
 if __name__ == "__main__":
