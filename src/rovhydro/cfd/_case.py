@@ -194,18 +194,19 @@ def _shared_plan(
     n_plus = np.rint((upper - centre) / h).astype(int)
     wakes = tuple((p.wake_origin, p.wake_span, p.wake_e1, p.wake_e3) for p in plans)
     # the refinement boxes (near body, every wake) with a margin for the level transitions
-    corners = [np.array(own.body_lower) - 0.25 * max(p.flow_length_m for p in plans)]
-    corners.append(np.array(own.body_upper) + 0.25 * max(p.flow_length_m for p in plans))
-    for origin, span, e1, e3 in wakes:
-        e1, e3 = np.array(e1), np.array(e3)
+    points = [np.array(own.body_lower) - 0.25 * max(p.flow_length_m for p in plans)]
+    points.append(np.array(own.body_upper) + 0.25 * max(p.flow_length_m for p in plans))
+    for origin, span, u1, u3 in wakes:
+        e1, e3 = np.array(u1), np.array(u3)
         axes = np.column_stack([e1, np.cross(e3, e1), e3])
         for k in np.ndindex(2, 2, 2):
-            corners.append(np.array(origin) + axes @ (np.array(k) * np.array(span)))
-    corners = np.array(corners)
+            points.append(np.array(origin) + axes @ (np.array(k) * np.array(span)))
+    corners = np.array(points)
     margin = (NEAR_LEVEL + 2) * h
     core_minus = np.minimum(np.ceil((centre - corners.min(axis=0) + margin) / h), n_minus)
     core_plus = np.minimum(np.ceil((corners.max(axis=0) - centre + margin) / h), n_plus)
-    grading, cells = [], []
+    grading: list[tuple] = []
+    cells: list[int] = []
     for i in range(3):
         lo_len, hi_len = (n_minus[i] - core_minus[i]) * h, (n_plus[i] - core_plus[i]) * h
         n_lo, r_lo = _growth(lo_len, h)
@@ -215,13 +216,13 @@ def _shared_plan(
             ((core_minus[i] + core_plus[i]) * h, int(core_minus[i] + core_plus[i]), 1.0)
         )
         segments += [(hi_len, n_hi, r_hi ** max(n_hi - 1, 0))] if n_hi else []
-        cells.append(sum(n for _, n, _ in segments))
+        cells.append(int(sum(n for _, n, _ in segments)))
         grading.append(tuple((float(a), float(n), float(e)) for a, n, e in segments))
     return replace(
         own,
         lower=vector3(centre - n_minus * h),
         upper=vector3(centre + n_plus * h),
-        cells=tuple(int(c) for c in cells),
+        cells=(cells[0], cells[1], cells[2]),
         grading=tuple(grading),
         wake_origin=wakes[0][0],
         wake_span=wakes[0][1],

@@ -394,7 +394,7 @@ def run_case(
         result.mesh_audit = _audit(case, record, result.mesh)
         if result.mesh_audit is not None and result.mesh_audit["status"] != "ok":
             raise _Failure(RunStatus.MESH_LOST_GEOMETRY, result.mesh_audit["message"], log)
-        entry = None if reused is None else Path(mesh_store) / reused[0]
+        entry = None if reused is None or mesh_store is None else Path(mesh_store) / reused[0]
         if entry is not None and warm_start and n_procs == 1:
             result.warm_start_from = _warm_start(case, record, entry, env, deadline, poll_s)
         if n_procs > 1:
