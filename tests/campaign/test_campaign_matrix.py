@@ -201,3 +201,29 @@ def test_oblique_runs_of_a_plane_share_one_mesh_and_their_mirrors_its_record(cub
     assert all(ids[p.run.label] != p.id for p in h + v)
     task = plan.task(computed[0])
     assert task.mesh_store == str(plan.directory / "meshes") and task.shared_directions
+
+
+def test_quick_starts_each_plane_mesh_first_and_ends_on_the_coarse_runs(cube_stl, tmp_path):
+    """The start order of the quick matrix: one run of each plane first (its mesh is made
+    while the rest run), the finest level with the rotations first, the planes' other runs,
+    then the coarser grid-study levels."""
+    from rovhydro.campaign import plan_campaign
+    from rovhydro.campaign._driver import _mesh_order
+    from rovhydro.characterize import campaign_runs, fidelity
+    from rovhydro.cfd import RunSpec
+    from rovhydro.spec import Fluid
+
+    fid = fidelity("quick")
+    runs = campaign_runs(fid)
+    template = RunSpec((1.0, 0.0, 0.0), Fluid.fresh(16))
+    plan = plan_campaign(tmp_path, cube_stl, runs, template, openfoam="OpenFOAM test")
+    order = _mesh_order([p for p in plan.runs if p.mirror_of is None])
+    kinds = [p.run.kind for p in order]
+    assert sorted(kinds[:2]) == ["oblique-h", "oblique-v"]
+    levels = [p.run.mesh_level for p in order]
+    finest = fid.mesh_level
+    last_fine = max(i for i, lvl in enumerate(levels) if lvl == finest)
+    assert all(lvl < finest for lvl in levels[last_fine + 1 :])
+    assert levels[last_fine + 1 :] and levels[: last_fine + 1] == [finest] * (last_fine + 1)
+    assert kinds[2] == "rotation" and kinds[last_fine].startswith("oblique")
+    assert len(order) == len({p.id for p in order})  # every run once

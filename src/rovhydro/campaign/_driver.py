@@ -229,10 +229,15 @@ def run_campaign(
 
 
 def _mesh_order(todo: list[PlannedRun]) -> list[PlannedRun]:
-    """The runs in the order they start: the first run of each shared-mesh group, then the
-    runs with their own mesh, then the rest of the groups — so that a run of a group rarely
-    waits for the group's mesh while another core is busy making it."""
-    first, own, rest, seen = [], [], [], set()
+    """The runs in the order they start: the first run of each shared-mesh group, the runs
+    with their own mesh at the finest level (rotations, the longest, first), the rest of the
+    groups, then the coarser levels — so that a run of a group rarely waits for the group's
+    mesh while another core is busy making it, and the campaign ends on short runs (a long
+    last run would leave the other core idle)."""
+    first: list[PlannedRun] = []
+    own: list[PlannedRun] = []
+    rest: list[PlannedRun] = []
+    seen: set = set()
     for p in todo:
         if p.shared_directions is None:
             own.append(p)
@@ -241,7 +246,11 @@ def _mesh_order(todo: list[PlannedRun]) -> list[PlannedRun]:
         else:
             seen.add(p.shared_directions)
             first.append(p)
-    return first + own + rest
+    own.sort(key=lambda p: (-p.run.mesh_level, not p.run.rotates))  # stable: else as planned
+    finest = max((p.run.mesh_level for p in todo), default=0)
+    heavy = [p for p in own if p.run.mesh_level == finest]
+    light = [p for p in own if p.run.mesh_level != finest]
+    return first + heavy + rest + light
 
 
 def _mirrored_result(result: dict, source_id: str) -> dict:
