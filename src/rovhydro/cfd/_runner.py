@@ -255,7 +255,10 @@ def _mesh_with_store(
         shutil.copytree(case / "constant" / "polyMesh", staging / "polyMesh")
         for log in case.glob("log.*"):
             shutil.copyfile(log, staging / log.name)
-        staging.rename(entry)  # complete entries only: a killed run leaves a partial folder
+        try:
+            staging.rename(entry)  # complete entries only: a killed run leaves a partial one
+        except OSError:  # another host made the same mesh meanwhile (no shared lock there)
+            shutil.rmtree(staging, ignore_errors=True)
         (case / "log.meshStore").write_text(f"mesh {key} made here and stored in {entry}\n")
         return key, False
 
