@@ -209,8 +209,8 @@ def test_quick_starts_each_plane_mesh_first_and_ends_on_the_coarse_runs(cube_stl
     then the coarser grid-study levels."""
     from rovhydro.campaign import plan_campaign
     from rovhydro.campaign._driver import _mesh_order
-    from rovhydro.characterize import campaign_runs, fidelity
     from rovhydro.cfd import RunSpec
+    from rovhydro.characterize import campaign_runs, fidelity
     from rovhydro.spec import Fluid
 
     fid = fidelity("quick")
