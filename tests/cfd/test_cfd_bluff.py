@@ -60,3 +60,65 @@ def test_validate_bluff_rejects_an_unknown_case(tmp_path):
     assert result.exit_code != 0
     assert "--case 'sphere'" in result.output and "cube" in result.output
     assert "Traceback" not in result.output
+
+
+def test_each_case_has_a_method_and_transient_needs_a_shedding_frequency():
+    from rovhydro.cfd import BLUFF_METHODS, bluff_method
+
+    assert BLUFF_METHODS == ("steady", "transient")
+    assert bluff_method("square-bar") == "transient"  # measured closer to Lyn et al. 1995
+    assert bluff_method("cube") == "steady"
+    assert bluff_method("square-bar", "steady") == "steady"
+    with pytest.raises(ValueError, match="--method transient: cube"):
+        bluff_method("cube", "transient")
+    with pytest.raises(ValueError, match="--method 'les'"):
+        bluff_method("square-bar", "les")
+
+
+@pytest.mark.slow
+def test_validate_bluff_square_bar_sheds_vortices_in_urans(tmp_path, openfoam):
+    """URANS of the square bar on its default mesh (level 2, 19 k cells, 22 cells across the
+    bar; ~5 min on one core): the wake sheds (the lift oscillates, which a steady wake
+    cannot) and the time-mean C_D is within 15 % of Lyn et al. 1995's 2.1 (issue 12). Level 1
+    is not enough: its 16 cells across kept a steady wake for 14 periods (C_L σ 0.07,
+    C_D 1.47, measured), so the small mesh of this test is the default one."""
+    out = tmp_path / "bar.json"
+    result = CliRunner().invoke(
+        app, ["validate", "bluff", "--case", "square-bar", "--mesh", "2", "--json", str(out)]
+    )
+    assert result.exit_code == 0, result.output
+    data = json.loads(out.read_text())
+    assert INTERFACE_KEYS <= set(data)
+    assert data["method"] == "transient"
+    assert data["cl_std"] > 0.3  # a shedding wake; a steady symmetric one gives ~0
+    assert data["cd"] == pytest.approx(2.1, rel=0.15)
+    assert data["averaged_s"] == pytest.approx(6 * 0.1 / (0.132 * 0.214), rel=0.02)
+
+
+def test_urans_window_is_stationary_only_when_its_halves_agree():
+    """A drag of 2.0 with a shedding oscillation over whole periods is stationary; the same
+    signal still growing by 10 % over the window is not (the stationarity rule of URANS runs)."""
+    import numpy as np
+
+    from rovhydro.cfd import ForceHistory
+    from rovhydro.cfd._bluff import PERIODS, STEPS_PER_PERIOD, _stationary_shedding
+
+    n = STEPS_PER_PERIOD * PERIODS
+    t = np.arange(1, n + 1) * 0.01
+    phase = 2 * np.pi * np.arange(n) / STEPS_PER_PERIOD
+
+    def history(drag):
+        forces = np.zeros((n, 6))
+        forces[:, 0] = -drag  # the freestream is −x: drag along it is −X
+        forces[:, 1] = np.sin(phase)
+        return ForceHistory(t, forces, np.zeros((n, 6)), forces)
+
+    along = np.array([-1.0, 0.0, 0.0])
+    steady = history(2.0 + 0.1 * np.sin(2 * phase))
+    status, message, averaged = _stationary_shedding(steady, along, "not-converged", "")
+    assert status == "converged" and "halves differ by 0.0%" in message
+    assert averaged == pytest.approx(6 * STEPS_PER_PERIOD * 0.01)
+    growing = history(np.linspace(1.5, 2.3, n))
+    assert _stationary_shedding(growing, along, "not-converged", "")[0] == "not-converged"
+    short = ForceHistory(t[:10], np.zeros((10, 6)), np.zeros((10, 6)), np.zeros((10, 6)))
+    assert _stationary_shedding(short, along, "timed-out", "m") == ("timed-out", "m", None)

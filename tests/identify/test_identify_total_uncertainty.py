@@ -129,3 +129,78 @@ def test_model_file_keeps_the_numerics_only_where_they_exist():
     )
     plain = CoefficientRecord.of(fit.coefficients[0]).model_dump(mode="json")
     assert "ci95_total" not in plain and "uncertainty" not in plain
+
+
+def test_model_form_error_is_a_further_part_by_hand():
+    """A model-form error of 10 % (E/D of two validation cases: ±10 %, RMS 10 %) enters like
+    the grid part: fully correlated within a direction, ½ weight of each direction in a."""
+    from rovhydro.identify import ModelFormError
+
+    table = _table()
+    fit = fit_asymmetric(table, "v")
+    model = ModelFormError("test", 2, {"a": 0.1, "b": -0.1}, "by hand")
+    assert model.relative == pytest.approx(0.1)
+    coefficients = CoefficientSet.of(fit.coefficients)
+    out, directional = total_uncertainty(coefficients, [fit], table, {}, None, model)
+    u = out["Yv|v|"].uncertainty
+    assert {"regression", "grid", "iterative"} <= set(u)
+    assert u["model"] == pytest.approx(0.5 * 0.1 * math.hypot(F_PLUS, F_MINUS))
+    total = math.hypot(u["iterative"], u["model"])
+    a = out["Yv|v|"].value
+    assert out["Yv|v|"].ci95_total == pytest.approx((a - total, a + total))
+    half = math.hypot(2 * STD_PLUS, 0.1 * 800)
+    assert directional["+y"]["ci95_total"] == pytest.approx([F_PLUS - half, F_PLUS + half])
+    # without one, no "model" key: the numerics only
+    plain, _ = total_uncertainty(coefficients, [fit], table, {}, None)
+    assert "model" not in plain["Yv|v|"].uncertainty
+
+
+def test_the_stored_model_form_error_is_the_bluff_bench_measurement():
+    """MODEL_FORM_ERRORS['steady'] holds E/D of the steady rows on mesh level 2 of the bluff
+    bench's output (its provenance), and its half-width is their RMS."""
+    import json
+    from pathlib import Path
+
+    from rovhydro.identify import MODEL_FORM_ERRORS
+
+    bench = Path(__file__).resolve().parents[2] / "bench-out" / "bluff" / "bluff.json"
+    rows = json.loads(bench.read_text())
+    model = MODEL_FORM_ERRORS["steady"]
+    measured = {
+        r["case"]: r["error_pct"] / 100
+        for r in rows
+        if r.get("method", "steady") == "steady" and r["mesh_level"] == model.mesh_level
+    }
+    assert (
+        set(model.errors)
+        == set(measured)
+        == {
+            "cube",
+            "square-bar",
+            "circular-cylinder",
+            "flat-plate",
+        }
+    )
+    for case, e in model.errors.items():
+        assert e == pytest.approx(measured[case], abs=1e-4)
+    values = np.array(list(measured.values()))
+    assert model.relative == pytest.approx(math.sqrt(np.mean(values**2)), rel=1e-3)
+
+
+def test_characterize_carries_the_model_form_error(tmp_path):
+    import json
+
+    from rovhydro.characterize._identification import numerical_uncertainty
+    from rovhydro.identify import MODEL_FORM_ERRORS
+
+    table = _table()
+    fit = fit_asymmetric(table, "v")
+    numerics = tmp_path / "numerics.json"
+    numerics.write_text(json.dumps({"grid": {}, "rescaling": None}))
+    out, record = numerical_uncertainty(CoefficientSet.of(fit.coefficients), [fit], table, numerics)
+    rel = MODEL_FORM_ERRORS["steady"].relative
+    assert out["Yv|v|"].uncertainty["model"] == pytest.approx(
+        0.5 * rel * math.hypot(F_PLUS, F_MINUS)
+    )
+    assert record["model_form"]["relative"] == pytest.approx(rel)
+    assert "bench-out/bluff" in record["model_form"]["source"]
