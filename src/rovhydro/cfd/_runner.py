@@ -194,6 +194,15 @@ def read_y_plus(case: Path, wall_faces: dict[str, int]) -> dict | None:
     return {"min": min(r[2] for r in rows), "mean": mean, "max": max(r[3] for r in rows)}
 
 
+def _date_back(control: Path, seconds: float = 60.0) -> None:
+    """Date the controlDict back before the solver reads it: OpenFOAM takes a file as
+    modified only when its time stamp moved by more than ``fileModificationSkew`` (10 s in
+    v1912's etc/controlDict), so a stop request written within 10 s of the case's own
+    writing would go unnoticed and a fast run would continue to its iteration limit."""
+    stamp = time.time() - seconds
+    os.utime(control, (stamp, stamp))
+
+
 def _request_stop(case: Path) -> None:
     control = case / "system" / "controlDict"
     text = control.read_text(encoding="utf-8")
@@ -410,6 +419,7 @@ def run_case(
         else:
             args = [solver]
         result.status = RunStatus.RUNNING
+        _date_back(case / "system" / "controlDict")
         start = time.monotonic()
         converged_at: int | None = None  # iterations when the stopping rule first held
 
