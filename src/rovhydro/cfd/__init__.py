@@ -2,6 +2,7 @@
 
 Depends on: rovhydro.spec (Fluid, Vehicle), rovhydro.empirical (first-cell height),
 rovhydro.geometry (surfaces, SUBOFF offsets); OpenFOAM v1912 (Debian) at run time, trimesh.
+Field sampling of a finished case (wake survey, cutting planes): ``_sample``.
 Figures: the public module ``rovhydro.cfd.plots`` (matplotlib, imported there only).
 """
 
@@ -44,6 +45,23 @@ from ._rotating import (
     write_srf_case,
 )
 from ._runner import RunResult, run_case
+from ._sample import (
+    WAKE_COLUMNS,
+    WAKE_CSV,
+    PlaneSample,
+    WakeSurvey,
+    copy_solution,
+    ensure_reconstructed,
+    export_vtk,
+    latest_time,
+    parse_wake_planes,
+    read_wake_csv,
+    sample_lines,
+    sample_planes,
+    wake_csv_text,
+    wake_survey,
+    write_wake_csv,
+)
 from ._spec import (
     DOMAINS,
     REFINEMENT_RATIO,
@@ -77,6 +95,21 @@ from ._table import FORCE_TABLE_COLUMNS, force_table_csv, run_force_table
 from ._wedge import hull_wetted_area_m2, write_suboff_wedge_case
 
 __all__ = [
+    "WAKE_COLUMNS",
+    "WAKE_CSV",
+    "PlaneSample",
+    "WakeSurvey",
+    "copy_solution",
+    "ensure_reconstructed",
+    "export_vtk",
+    "latest_time",
+    "parse_wake_planes",
+    "read_wake_csv",
+    "sample_lines",
+    "sample_planes",
+    "wake_csv_text",
+    "wake_survey",
+    "write_wake_csv",
     "ROTATION_METHODS",
     "fastest_point_velocity",
     "write_mrf_case",

@@ -44,6 +44,12 @@ def run(
     max_iterations: int = typer.Option(400, help="iteration limit"),
     timeout_s: float | None = typer.Option(None, help="wall-clock limit [s]"),
     run_id: str = typer.Option("", help="run id in forces.csv (default: from the velocity)"),
+    wake_planes: str | None = typer.Option(
+        None,
+        "--wake-planes",
+        help="wake survey on planes D1,D2,… body lengths behind the aft end (±x runs): "
+        "OUT/wake.csv (x_over_L,y_m,z_m,u_over_U) and OUT/wake.png",
+    ),
     fluid: FluidKindOption = None,
     temperature_c: TemperatureOption = None,
     salinity_g_kg: SalinityOption = None,
@@ -57,6 +63,7 @@ def run(
         StoppingRule,
         audit_summary,
         force_table_csv,
+        parse_wake_planes,
         run_case,
         run_force_table,
         write_audit,
@@ -65,6 +72,12 @@ def run(
     )
     from rovhydro.spec import load_vehicle
 
+    planes = None if wake_planes is None else parse_wake_planes(wake_planes)
+    if planes is not None and (direction is None or direction.strip().lstrip("+-") != "x"):
+        raise ValueError(
+            "--wake-planes: the wake survey is for straight runs along ±x; give --direction +x "
+            "or -x"
+        )
     forms = [direction is not None, drift is not None, aoa is not None]
     if sum(forms) != 1:
         raise ValueError("give exactly one of --direction ±x|±y|±z, --drift DEG or --aoa DEG")
@@ -109,6 +122,18 @@ def run(
     if not result.status.has_forces:
         console.print(result.log_tail, markup=False, highlight=False)
         raise typer.Exit(1)
+    if planes is not None:
+        from rovhydro.cfd import WAKE_CSV, wake_survey, write_wake_csv
+        from rovhydro.cfd.plots import plot_wake_profiles
+
+        survey = wake_survey(case, planes)
+        write_wake_csv(out / WAKE_CSV, survey)
+        plot_wake_profiles({"run": survey}, out / "wake.png")
+        deficits = ", ".join(
+            f"{d:g} L: {x:.3f}"
+            for d, x in zip(survey.x_over_L, survey.centre_deficit(), strict=True)
+        )
+        console.print(f"wake deficit 1 − u/U at the centre: {deficits}  → {out / WAKE_CSV}")
 
 
 def register(app: typer.Typer) -> None:

@@ -12,7 +12,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ._wake import PlaneSample
+from rovhydro.cfd import PlaneSample
+from rovhydro.cfd.plots import field_panel as _panel
+from rovhydro.cfd.plots import inside_section as _inside_section
+from rovhydro.cfd.plots import masked_triangulation
+
 from .plots import _pyplot
 
 
@@ -37,16 +41,6 @@ def plot_profiles(before: dict, after: dict, path: str | Path) -> Path:
     fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
     return path
-
-
-def _masked_triangulation(plt, u: np.ndarray, v: np.ndarray, inside):
-    from matplotlib.tri import Triangulation
-
-    tri = Triangulation(u, v)
-    if inside is not None:
-        centroids = np.column_stack([u[tri.triangles].mean(axis=1), v[tri.triangles].mean(axis=1)])
-        tri.set_mask(inside(centroids))
-    return tri
 
 
 def plot_wake(
@@ -77,7 +71,7 @@ def plot_wake(
         mesh = None if meshes is None else meshes.get(name)
         for s in samples[name]:
             if s.name == "wake":
-                tri = _masked_triangulation(plt, s.points[:, 1], -s.points[:, 2], None)
+                tri = masked_triangulation(s.points[:, 1], -s.points[:, 2], None)
                 _panel(
                     row[2],
                     tri,
@@ -93,7 +87,7 @@ def plot_wake(
             def inside(c, y0=s.point_m[1], mesh=mesh):
                 return _inside_section(mesh, y0, c)
 
-            tri = _masked_triangulation(plt, s.points[:, 0], -s.points[:, 2], inside)
+            tri = masked_triangulation(s.points[:, 0], -s.points[:, 2], inside)
             window = windows[name].get("centre")
             _panel(
                 row[0],
@@ -145,39 +139,9 @@ def _in_window(s: PlaneSample, windows: dict) -> np.ndarray:
     return inside if inside.any() else np.ones(len(s.points), dtype=bool)
 
 
-def _inside_section(mesh, y0: float, points: np.ndarray) -> np.ndarray:
-    """Which (x, up) ``points`` lie inside the section of ``mesh`` by the plane y = y0."""
-    from matplotlib.path import Path as PolygonPath
-
-    from rovhydro.geometry._properties import trimesh_to_manifold
-
-    inside = np.zeros(len(points), dtype=bool)
-    if mesh is None:
-        return inside
-    # (x, y, z) → (x, −z, y): the slice at height y0 is the section in (x, up)
-    to_section = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, -1.0, 0.0], [0.0, 1.0, 0.0, 0.0]])
-    section = trimesh_to_manifold(mesh).transform(to_section).slice(y0)
-    for polygon in section.to_polygons():
-        inside ^= PolygonPath(np.asarray(polygon)).contains_points(points)
-    return inside
-
-
 def _field(s: PlaneSample, key: str) -> np.ndarray:
     if key == "p":
         return s.p
     if key == "speed":
         return np.linalg.norm(s.U, axis=1)
     return s.U[:, 0]
-
-
-def _panel(ax, tri, values, limits, label, title, xlabel, window=None) -> None:
-    levels = np.linspace(limits[0], limits[1], 30) if limits[1] > limits[0] else 30
-    contour = ax.tricontourf(tri, np.clip(values, *limits), levels=levels, cmap="RdBu_r")
-    ax.figure.colorbar(contour, ax=ax, label=label)
-    ax.set_aspect("equal")
-    if window is not None:
-        ax.set_xlim(window[0], window[1])
-        ax.set_ylim(window[2], window[3])
-    ax.set_title(title, fontsize=9)
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel("−z up [m]")
