@@ -12,7 +12,7 @@ import json
 import pytest
 
 from rovhydro.campaign import ResultStore, run_in_process_group
-from rovhydro.cfd import Domain, RunSpec, StoppingRule
+from rovhydro.cfd import Domain, RunSpec, StoppingRule, read_wake_csv
 from rovhydro.optimize import JOURNAL_NAME, Parameter, run_study, write_study_report
 from rovhydro.spec import load_vehicle
 
@@ -140,10 +140,17 @@ def test_interrupted_study_resumes_without_rerunning_a_finished_cfd_evaluation(
     (row,) = study.comparisons
     assert row.model == "block-only" and row.baseline_x_drag_n > 0
     assert row.optimum_x_drag_n == pytest.approx(result.best_value)
-    files = write_study_report(study, out, wake=True)
+    files = write_study_report(study, out, wake=True, wake_planes=(0.5, 1.0))
     vtk = list((out / "wake" / "block-only-optimum" / "VTK").rglob("*.vtu"))
     assert vtk and (out / "wake-block-only.png").stat().st_size > 10_000
     assert "reduction_pct" in (out / "drag-table.csv").read_text()
     summary = json.loads((out / "study.json").read_text())
     assert summary["n_cfd_runs"] == 4 and summary["optimization"]["n_reused"] == 2
     assert set(files) >= {"history", "drag_table", "views", "profiles", "wake_block-only"}
+    # the wake survey of baseline and optimum (seed 002 Fig. 24's comparison), one scale
+    assert (out / "wake-profiles-block-only.png").stat().st_size > 10_000
+    for state in ("baseline", "optimum"):
+        wake = read_wake_csv(out / "wake" / f"block-only-{state}" / "wake.csv")
+        assert sorted(set(wake["x_over_L"])) == [0.5, 1.0]
+        deficit = summary["wake_survey"]["block-only"][state]["centre_deficit"]
+        assert deficit[0] > 0.05  # the block leaves a wake half a length behind it

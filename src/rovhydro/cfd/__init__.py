@@ -78,6 +78,7 @@ from ._spec import (
 )
 from ._status import STATUSES, RunStatus
 from ._suboff import (
+    KNOT_M_S,
     SUBOFF_FLUID,
     TABLE9_EXPERIMENT_N,
     TABLE9_SEED002_CFD_N,
@@ -90,7 +91,7 @@ from ._suboff import (
     suboff_spec,
     validation_context,
 )
-from ._surface import write_suboff_stl, write_vehicle_stl
+from ._surface import write_components_stl, write_suboff_stl, write_vehicle_stl
 from ._table import FORCE_TABLE_COLUMNS, force_table_csv, run_force_table
 from ._wedge import hull_wetted_area_m2, write_suboff_wedge_case
 
@@ -147,6 +148,8 @@ __all__ = [
     "write_suboff_stl",
     "write_suboff_wedge_case",
     "write_vehicle_stl",
+    "write_components_stl",
+    "KNOT_M_S",
     "CASE_RECORD",
     "DOMAINS",
     "REFINEMENT_RATIO",

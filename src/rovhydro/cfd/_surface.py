@@ -38,9 +38,17 @@ def write_vehicle_stl(vehicle: Vehicle, path: str | Path) -> Path:
             f"vehicle {vehicle.name!r}: no [geometry] section to build a surface from; add one "
             "(see docs/geometry-and-added-mass.md) or give --stl PATH"
         )
-    from rovhydro.geometry import build_surface, components_from_spec
+    from rovhydro.geometry import components_from_spec
 
-    return _write_stl(build_surface(components_from_spec(vehicle.geometry)), path)
+    return write_components_stl(components_from_spec(vehicle.geometry), path)
+
+
+def write_components_stl(components: list, path: str | Path) -> Path:
+    """Write the fused surface of geometry ``components`` (e.g. a vehicle with some removed,
+    :func:`rovhydro.geometry.remove_components`) as STL, one ``solid <kind>`` per kind."""
+    from rovhydro.geometry import build_surface
+
+    return _write_stl(build_surface(components), path)
 
 
 def write_suboff_stl(path: str | Path) -> Path:

@@ -199,6 +199,14 @@ def run(
     wake: Annotated[
         bool, typer.Option("--wake/--no-wake", help="foamToVTK output and wake slices.")
     ] = True,
+    wake_planes: Annotated[
+        str | None,
+        typer.Option(
+            "--wake-planes",
+            help="wake survey of baseline and optimum on planes D1,D2,… body lengths behind "
+            "the aft end: OUT/wake/<model>-<state>/wake.csv, OUT/wake-profiles-<model>.png",
+        ),
+    ] = None,
     progress: Annotated[bool, typer.Option("--progress/--no-progress")] = True,
     fluid: Annotated[str | None, typer.Option(help="fresh|sea (default: the vehicle's)")] = None,
     temperature_c: Annotated[float | None, typer.Option(help="water temperature \\[°C]")] = None,
@@ -208,12 +216,13 @@ def run(
 ) -> None:
     """Optimise buoyancy-block geometry against CFD drag; cached, resumable; before/after report."""
     from rovhydro.campaign import LocalExecutor
-    from rovhydro.cfd import RunSpec, StoppingRule, domain_from_text, mesh_level
+    from rovhydro.cfd import RunSpec, StoppingRule, domain_from_text, mesh_level, parse_wake_planes
     from rovhydro.optimize import parse_objective, run_study, write_study_report
     from rovhydro.spec import load_vehicle
 
     from ._common import fluid_from_options
 
+    planes = None if wake_planes is None else parse_wake_planes(wake_planes)
     parameters = [parse_param(p) for p in params]
     speeds = parse_speeds(speed)
     parse_objective(objective)
@@ -253,7 +262,7 @@ def run(
             progress=report,
         )
         report.finish(len(study.optimization.evaluations), study.optimization.best_value)
-    files = write_study_report(study, out, wake=wake)
+    files = write_study_report(study, out, wake=wake, wake_planes=planes)
     result = study.optimization
     best = ", ".join(f"{k} = {v:.4g}" for k, v in result.best_params.items())
     console.print(

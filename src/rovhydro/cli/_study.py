@@ -12,7 +12,9 @@ study_app = typer.Typer(
 )
 
 # One module per study verb; each defines register(study_app).
-_STUDY_MODULES: list[str] = []
+_STUDY_MODULES: list[str] = [
+    "study_payload",
+]
 
 
 def register(app: typer.Typer) -> None:

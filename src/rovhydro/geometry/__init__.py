@@ -28,6 +28,7 @@ from ._components import (
     SuboffHull,
     component_from_spec,
     components_from_spec,
+    remove_components,
     simplify,
 )
 from ._decimate import MAX_SURFACE_TRIANGLES, DecimationChange, decimate
@@ -96,6 +97,7 @@ __all__ = [
     "read_stl",
     "remesh_for_bem",
     "silhouette_area",
+    "remove_components",
     "simplify",
     "starter_vehicle_toml",
     "summarize_cad",

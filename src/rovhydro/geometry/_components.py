@@ -45,6 +45,7 @@ A CAD file is a component too (read, repaired and decimated by :mod:`._mesh_impo
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -296,4 +297,38 @@ def simplify(components: list[Component], case: int) -> list[Component]:
     """
     if case not in CASE_REMOVES:
         raise ValueError(f"case = {case}: give 0 (none), 1 (no cuboids), 2 (no cylinders) or 3")
-    return [c for c in components if c.kind not in CASE_REMOVES[case]]
+    return _without(components, lambda c: c.kind in CASE_REMOVES[case])
+
+
+def _without(components: list[Component], removed) -> list[Component]:
+    return [c for c in components if not removed(c)]
+
+
+def remove_components(components: list[Component], remove: Sequence[str]) -> list[Component]:
+    """The components without those named or of a kind in ``remove`` (the general form of the
+    simplification cases: seed 002 §3.1.1's vehicle without its payload is
+    ``remove_components(components, ["payload-bay"])``, seed 001's case 1 is ``["cuboid"]``).
+
+    A name removes the component and its mirror copy ``<name>-port``. Raises ValueError naming
+    the entry when an entry matches no component, or when nothing would be left.
+    """
+    wanted = [str(r).strip() for r in remove]
+    names = {c.name for c in components}
+    kinds = {c.kind for c in components}
+    for r in wanted:
+        if r not in names and r not in kinds:
+            raise ValueError(
+                f"remove {r!r}: no component of that name or kind; names: "
+                f"{', '.join(sorted(names))}; kinds: {', '.join(sorted(kinds))}"
+            )
+    hit = set(wanted)
+    mirror_of = {c.name: c.name.removesuffix("-port") for c in components}
+
+    def removed(c: Component) -> bool:
+        source = mirror_of[c.name]
+        return c.name in hit or c.kind in hit or (source in hit and source in names)
+
+    kept = _without(components, removed)
+    if not kept:
+        raise ValueError(f"remove {', '.join(wanted)}: no component would be left")
+    return kept

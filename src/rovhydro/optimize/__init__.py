@@ -50,7 +50,14 @@ from ._study import (
 )
 from ._sweep import MAXIMUM, MINIMUM, NONE, SweepFit, fit_sweep
 from ._table import read_columns
-from ._wake import PlaneSample, copy_solution, export_vtk, sample_planes, wake_of_run
+from ._wake import (
+    PlaneSample,
+    copy_solution,
+    export_vtk,
+    sample_planes,
+    wake_of_run,
+    wake_survey_of_run,
+)
 
 __all__ = [
     "JOURNAL_NAME",
@@ -97,5 +104,6 @@ __all__ = [
     "run_study",
     "sample_planes",
     "wake_of_run",
+    "wake_survey_of_run",
     "write_study_report",
 ]

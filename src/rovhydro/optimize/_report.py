@@ -4,11 +4,15 @@
 (optimizer history and surrogate), ``OUT/drag-table.csv`` (seed 002 Table 19's layout),
 ``OUT/views/{baseline,optimum}/view-*.png`` and ``OUT/views/profiles.png`` (geometry before and
 after), ``OUT/wake/<model>-<state>/VTK/`` (``foamToVTK``, for ParaView) and
-``OUT/wake-<model>.png`` (pressure and speed on y = 0, U_x behind the body).
+``OUT/wake-<model>.png`` (pressure and speed on y = 0, U_x behind the body); with
+``wake_planes`` the wake survey of baseline and optimum (seed 002 Fig. 24's comparison):
+``OUT/wake/<model>-<state>/wake.csv`` (``x_over_L,y_m,z_m,u_over_U``, see
+:func:`rovhydro.cfd.wake_survey`) and ``OUT/wake-profiles-<model>.png`` (both on one scale).
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
 from .._jsonio import write_json
@@ -19,15 +23,27 @@ def _slug(text: str) -> str:
     return text.replace(" ", "-")
 
 
-def write_study_report(study: Study, out: str | Path, *, wake: bool = True) -> dict[str, str]:
-    """Write the study's files into ``out``; returns {what: path} of the files written."""
+def write_study_report(
+    study: Study,
+    out: str | Path,
+    *,
+    wake: bool = True,
+    wake_planes: Sequence[float] | None = None,
+) -> dict[str, str]:
+    """Write the study's files into ``out``; returns {what: path} of the files written.
+
+    ``wake_planes``: distances behind the aft end [body lengths] of a wake survey of the
+    baseline and optimum +x runs of every model (None: no survey).
+    """
     import trimesh
 
+    from rovhydro.cfd import WAKE_CSV, write_wake_csv
+    from rovhydro.cfd.plots import plot_wake_profiles
     from rovhydro.geometry import build_surface, components_from_spec
     from rovhydro.geometry.plots import plot_views
 
     from ._study_plots import plot_profiles, plot_wake
-    from ._wake import wake_of_run
+    from ._wake import wake_of_run, wake_survey_of_run
     from .plots import plot_history
 
     out = Path(out)
@@ -67,7 +83,30 @@ def write_study_report(study: Study, out: str | Path, *, wake: bool = True) -> d
             files[f"wake_{_slug(model)}"] = str(
                 plot_wake(samples, out / f"wake-{_slug(model)}.png", meshes)
             )
+    surveys_out = {}
+    for model in models if wake_planes else []:
+        surveys = {}
+        for state in ("baseline", "optimum"):
+            record = study.records[(model, state)]
+            if record.case_dir is None:
+                raise ValueError(f"{model} {state}: run {record.id} kept no case folder")
+            folder = out / "wake" / f"{_slug(model)}-{state}"
+            surveys[state] = wake_survey_of_run(record.case_dir, folder, wake_planes)
+            files[f"wake_csv_{_slug(model)}_{state}"] = str(
+                write_wake_csv(folder / WAKE_CSV, surveys[state])
+            )
+        surveys_out[model] = {k: v.as_dict() for k, v in surveys.items()}
+        files[f"wake_profiles_{_slug(model)}"] = str(
+            plot_wake_profiles(
+                surveys,
+                out / f"wake-profiles-{_slug(model)}.png",
+                title=f"{model}: wake u/U behind the body, baseline and optimum "
+                f"({study.comparisons[0].speed_m_s:g} m/s)",
+            )
+        )
     summary = study.to_dict() | {"files": files}
+    if surveys_out:
+        summary["wake_survey"] = surveys_out
     write_json(out / "study.json", summary)
     files["study"] = str(out / "study.json")
     return files

@@ -6,4 +6,39 @@ captive CFD runs in a resumable campaign, and tabulates the loads against the pa
 
 from __future__ import annotations
 
-__all__: list[str] = []
+from ._payload import (
+    DEFAULT_PAYLOAD,
+    PAYLOAD_COLUMNS,
+    TABLE10_DRAG_WITH_N,
+    TABLE10_DRAG_WITHOUT_N,
+    TABLE10_SPEEDS_KN,
+    PayloadRow,
+    PayloadStudy,
+    centre_plane_fields,
+    payload_csv_text,
+    payload_pair,
+    plot_payload_study,
+    read_payload_csv,
+    run_payload_study,
+    table10_change_pct,
+    write_payload_study,
+)
+
+__all__: list[str] = [
+    # payload (seed 002 Table 10)
+    "DEFAULT_PAYLOAD",
+    "PAYLOAD_COLUMNS",
+    "TABLE10_DRAG_WITH_N",
+    "TABLE10_DRAG_WITHOUT_N",
+    "TABLE10_SPEEDS_KN",
+    "PayloadRow",
+    "PayloadStudy",
+    "centre_plane_fields",
+    "payload_csv_text",
+    "plot_payload_study",
+    "payload_pair",
+    "read_payload_csv",
+    "run_payload_study",
+    "table10_change_pct",
+    "write_payload_study",
+]

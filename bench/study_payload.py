@@ -1,0 +1,96 @@
+"""Bench: seed 002 Table 10 — the ROV-1000 with and without its payload at 1, 2 and 3 kn.
+
+Six +x CFD runs of ``examples/rov1000.toml`` (the loaded vehicle, and the same vehicle without
+its ``payload-bay``) through one campaign store, then the relative change of drag per speed
+printed beside Table 10's with its sign, agreeing or not, and the centre-plane (y = 0)
+pressure and velocity of both vehicles at one speed: ``bench-out/study-payload/``. Resumable:
+re-running reads finished runs from the store.
+
+    nice -n 10 python bench/study_payload.py --mesh 1 --member-cells 1.5 --max-iterations 250
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+from rovhydro.cfd import DOMAINS, RunSpec, StoppingRule
+from rovhydro.spec import load_vehicle
+from rovhydro.study import (
+    centre_plane_fields,
+    plot_payload_study,
+    run_payload_study,
+    write_payload_study,
+)
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def fmt(value: float | None) -> str:
+    return "   —   " if value is None else f"{value:8.1f} N"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--mesh", default="1", help="mesh level (default 1, coarse)")
+    parser.add_argument("--member-cells", type=float, default=1.5)
+    parser.add_argument("--max-iterations", type=int, default=250)
+    parser.add_argument("--window", type=int, default=50)
+    parser.add_argument("--picture-speed-kn", type=float, default=2.0)
+    parser.add_argument("--out", type=Path, default=REPO / "bench-out" / "study-payload")
+    args = parser.parse_args()
+
+    vehicle = load_vehicle(REPO / "examples" / "rov1000.toml")
+    template = RunSpec(
+        (1.0, 0.0, 0.0),
+        vehicle.fluid_properties,
+        reference_point_m=tuple(vehicle.r_g),
+        mesh_level=args.mesh,
+        member_cells=args.member_cells,
+        domain=DOMAINS["seed001"],
+        stopping=StoppingRule(0.01, args.window, args.max_iterations),
+    )
+    start = time.perf_counter()
+
+    def report(p) -> None:
+        for line in p.log[report.printed :]:
+            print(f"  {line}  ({time.perf_counter() - start:.0f} s)", flush=True)
+        report.printed = 0 if p.remaining == 0 else len(p.log)
+
+    report.printed = 0
+    study = run_payload_study(
+        vehicle, template, args.out, speeds_kn=(1.0, 2.0, 3.0), on_progress=report
+    )
+    wall = time.perf_counter() - start
+    write_payload_study(study, args.out)
+    samples = centre_plane_fields(study, args.picture_speed_kn, args.out)
+    plot_payload_study(study, samples, args.picture_speed_kn, args.out)
+    print(f"removed for 'without payload': {', '.join(study.removed_components)}")
+    print(f"mesh level {args.mesh}, members ≥ {args.member_cells:g} cells across")
+    print("speed  drag without  drag with   change    Table 10   sign")
+    agree = []
+    for r in study.rows:
+        sign = r.sign_agrees()
+        agree.append(sign)
+        cells = f"{r.without.cells or 0:,} / {r.with_.cells or 0:,} cells"
+        print(
+            f"{r.speed_kn:3g} kn {fmt(r.drag_without_n)}   {fmt(r.drag_with_n)}  "
+            f"{'—' if r.change_pct is None else f'{r.change_pct:+6.2f} %'}  "
+            f"{r.change_pct_seed002:+6.2f} %   "
+            f"{ {True: 'agrees', False: 'DISAGREES', None: 'no result'}[sign] }  ({cells}, "
+            f"{r.without.status.value} / {r.with_.status.value})"
+        )
+    if all(a is True for a in agree):
+        verdict = "the sign agrees with Table 10 at every speed (the loaded vehicle has less drag)"
+    elif all(a is False for a in agree):
+        verdict = "the sign DISAGREES with Table 10 at every speed (here the payload adds drag)"
+    else:
+        verdict = "the sign agrees with Table 10 at some speeds only (or a run failed)"
+    print(verdict)
+    print(f"{wall:.0f} s for the campaign (shared 2-core machine: wall times are inflated)")
+    print(f"files in {args.out}")
+
+
+if __name__ == "__main__":
+    main()

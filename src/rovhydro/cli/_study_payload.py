@@ -1,0 +1,176 @@
+"""``rovhydro study payload``: seed 002 Table 10 — drag with and without the payload."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from ._common import (
+    DensityOption,
+    FluidKindOption,
+    SalinityOption,
+    TemperatureOption,
+    ViscosityOption,
+    console,
+    fluid_from_options,
+    friendly_errors,
+)
+
+
+def parse_speeds_kn(text: str) -> tuple[float, ...]:
+    """``"1,2,3"`` → (1.0, 2.0, 3.0); ValueError naming ``--speeds-kn`` otherwise."""
+    try:
+        speeds = tuple(float(p) for p in text.split(",") if p.strip())
+    except ValueError:
+        speeds = ()
+    if not speeds or any(not s > 0 for s in speeds):
+        raise ValueError(f"--speeds-kn {text!r}: give speeds > 0 in knots separated by commas")
+    if len(set(speeds)) != len(speeds):
+        raise ValueError(f"--speeds-kn {text!r}: a speed is given twice")
+    return speeds
+
+
+def payload(
+    vehicle_toml: Path = typer.Argument(..., help="vehicle TOML whose [geometry] has the payload"),
+    out: Path = typer.Option(..., "--out", help="folder: payload.csv, payload.json, figures"),
+    speeds_kn: str = typer.Option("1,2,3", "--speeds-kn", help="speeds [kn] (seed 002: 1,2,3)"),
+    remove: list[str] = typer.Option(
+        ["payload-bay"],
+        "--remove",
+        help="payload component NAME or KIND removed for the 'without' vehicle (repeat)",
+    ),
+    mesh: str = typer.Option("coarse", "--mesh", help="mesh level 0…5 or coarse/medium/fine"),
+    domain: str = typer.Option("seed001", help="seed001, seed002 or UP,DOWN,WIDTH,HEIGHT [L]"),
+    layers: int | None = typer.Option(None, help="prism layers (default: automatic)"),
+    member_cells: float | None = typer.Option(
+        None, "--member-cells", help="refine each surface kind to ≥ N cells across its members"
+    ),
+    max_iterations: int = typer.Option(400, help="iteration limit per run"),
+    window: int = typer.Option(50, help="averaging / stopping-rule window [iterations]"),
+    tolerance: float = typer.Option(0.01, help="stopping rule: relative change over a window"),
+    np_: int = typer.Option(1, "--np", help="MPI ranks per run"),
+    timeout_s: float | None = typer.Option(None, help="wall-clock limit per run [s]"),
+    poll_s: float = typer.Option(1.0, help="how often a run's forces are checked [s]"),
+    picture_speed_kn: float | None = typer.Option(
+        None, "--picture-speed-kn", help="speed of the centre-plane picture (default: the first)"
+    ),
+    picture: bool = typer.Option(
+        True, "--picture/--no-picture", help="centre-plane pressure and velocity figure"
+    ),
+    progress: bool = typer.Option(True, "--progress/--no-progress", help="show a progress bar"),
+    fluid: FluidKindOption = None,
+    temperature_c: TemperatureOption = None,
+    salinity_g_kg: SalinityOption = None,
+    rho: DensityOption = None,
+    nu: ViscosityOption = None,
+) -> None:
+    """X-direction drag of the vehicle with and without its payload beside seed 002 Table 10."""
+    from rovhydro.campaign import LocalExecutor
+    from rovhydro.cfd import DOMAINS, RunSpec, StoppingRule, domain_from_text
+    from rovhydro.spec import load_vehicle
+    from rovhydro.study import (
+        centre_plane_fields,
+        payload_pair,
+        plot_payload_study,
+        run_payload_study,
+        write_payload_study,
+    )
+
+    speeds = parse_speeds_kn(speeds_kn)
+    if picture_speed_kn is not None and picture and picture_speed_kn not in speeds:
+        raise ValueError(f"--picture-speed-kn {picture_speed_kn:g}: not one of --speeds-kn")
+    box = DOMAINS.get(domain) or domain_from_text(domain)
+    vehicle = load_vehicle(vehicle_toml)
+    payload_pair(vehicle, remove)  # a bad --remove is refused before any run
+    water = fluid_from_options(
+        fluid, temperature_c, salinity_g_kg, rho, nu, default=vehicle.fluid_properties
+    )
+    template = RunSpec(
+        (1.0, 0.0, 0.0),
+        water,
+        reference_point_m=tuple(vehicle.r_g),
+        mesh_level=mesh,
+        domain=box,
+        n_layers=layers,
+        member_cells=member_cells,
+        n_procs=np_,
+        stopping=StoppingRule(tolerance, window, max_iterations),
+    )
+    with _CampaignBar(2 * len(speeds), progress) as bar:
+        study = run_payload_study(
+            vehicle,
+            template,
+            out,
+            speeds_kn=speeds,
+            remove=remove,
+            executor=LocalExecutor(1, np_),
+            timeout_s=timeout_s,
+            poll_s=poll_s,
+            on_progress=bar,
+        )
+    files = write_payload_study(study, out)
+    console.print(f"removed for 'without payload': {', '.join(study.removed_components)}")
+    for r in study.rows:
+        ours = "no forces" if r.change_pct is None else f"{r.change_pct:+.2f} %"
+        theirs = "—" if r.change_pct_seed002 is None else f"{r.change_pct_seed002:+.2f} %"
+        agree = {True: "same sign", False: "OPPOSITE sign", None: ""}[r.sign_agrees()]
+        console.print(
+            f"{r.speed_kn:g} kn: drag {r.drag_without_n or float('nan'):.1f} N without, "
+            f"{r.drag_with_n or float('nan'):.1f} N with → change {ours} "
+            f"(seed 002 Table 10: {theirs}) {agree}",
+            highlight=False,
+        )
+    if picture:
+        speed = speeds[0] if picture_speed_kn is None else picture_speed_kn
+        samples = centre_plane_fields(study, speed, out)
+        for what, path in plot_payload_study(study, samples, speed, out).items():
+            files[what] = path
+    console.print("wrote " + ", ".join(str(p) for p in files.values()))
+
+
+class _CampaignBar:
+    """A rich progress bar over the runs of the study's campaigns (one per vehicle)."""
+
+    def __init__(self, total: int, show: bool) -> None:
+        from rich.progress import (
+            BarColumn,
+            MofNCompleteColumn,
+            Progress,
+            TextColumn,
+            TimeElapsedColumn,
+        )
+
+        self.bar = Progress(
+            TextColumn("[bold]payload runs"),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TimeElapsedColumn(),
+            console=console,
+            disable=not show,
+        )
+        self.task = self.bar.add_task("runs", total=total)
+        self.offset = 0
+        self.last = None
+        self.printed = 0
+
+    def __enter__(self):
+        self.bar.__enter__()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.bar.__exit__(*exc)
+
+    def __call__(self, p) -> None:
+        if self.last is not None and p is not self.last:  # the next vehicle's campaign
+            self.offset += self.last.total
+            self.printed = 0
+        self.last = p
+        self.bar.update(self.task, completed=self.offset + p.done + p.failed)
+        for line in p.log[self.printed :]:
+            self.bar.console.print(line, markup=False, highlight=False)
+        self.printed = len(p.log)
+
+
+def register(study_app: typer.Typer) -> None:
+    study_app.command("payload")(friendly_errors(payload))
