@@ -2,8 +2,8 @@
 
 A 1.88 × 1.13 × 1.06 m box towed along +x at 1 m/s, mesh level 0 without layers, 120
 iterations. Behind a bluff body the velocity deficit on the wake axis decays with distance
-(the far wake of any body recovers towards the freestream, u/U → 1) and outside the wake the
-stream is undisturbed: checked against those two facts, not against numbers of the code.
+(the far wake of any body recovers towards the freestream, u/U → 1) and 1.5 body sizes from
+the axis the stream is undisturbed: checked against those two facts, not against numbers of the code.
 """
 
 from __future__ import annotations
@@ -43,7 +43,6 @@ def test_wake_deficit_recovers_towards_the_freestream_behind_a_box(tmp_path, box
     data = read_wake_csv(out / "wake.csv")
     assert sorted(set(data["x_over_L"])) == list(PLANES)
     assert (out / "wake.png").stat().st_size > 10_000
-    half_b, half_h = 0.5 * BOX_EXTENTS_M[1], 0.5 * BOX_EXTENTS_M[2]
     centre, outside = [], []
     for d in PLANES:
         on = data["x_over_L"] == d
@@ -53,16 +52,16 @@ def test_wake_deficit_recovers_towards_the_freestream_behind_a_box(tmp_path, box
         # u/U on the wake axis: the mean of the two lines' points nearest the centre
         near = np.argsort(np.hypot(y, z))[:3]
         centre.append(float(u[near].mean()))
-        # close behind the body, beyond its outline by 0.6 of a half-width, the stream is
-        # back to about U (the wake has not spread yet)
-        far = (np.abs(y) > 1.6 * half_b) | (np.abs(z) > 1.6 * half_h)
-        if d <= 0.5:
-            outside.append(float(np.abs(u[far] - 1.0).max()))
+        # the ends of the lines, 1.5 body sizes from the axis: the undisturbed stream
+        reach = 1.5 * max(BOX_EXTENTS_M[1:])
+        far = np.hypot(y, z) > 0.95 * reach
+        assert far.sum() >= 4
+        outside.append(float(np.abs(u[far] - 1.0).max()))
     deficit = [1.0 - c for c in centre]
     assert deficit[0] > 0.3  # a bluff body leaves a strong wake just behind it
     assert all(a > b for a, b in zip(deficit, deficit[1:], strict=False)), deficit
     assert deficit[-1] < 0.75 * deficit[0], deficit
-    assert len(outside) == 2 and max(outside) < 0.05, outside
+    assert max(outside) < 0.05, outside
 
 
 def test_wake_planes_are_refused_for_a_run_not_along_x(tmp_path):

@@ -145,7 +145,7 @@ def test_centre_plane_picture_and_a_rerun_reads_the_store(payload_run):
     assert result.exit_code == 0, result.output
     assert (out / "payload.png").stat().st_size > 10_000
     assert (out / "payload-centre-plane.png").stat().st_size > 10_000
-    assert "seed 002 Table 10: -4.58 %" in result.output
+    assert "seed 002 Table 10: -4.58 %" in " ".join(result.output.split())  # rich wraps
     before = (out / "payload.csv").read_text()
     again = CliRunner().invoke(app, args + ["--no-picture"])
     assert again.exit_code == 0, again.output
