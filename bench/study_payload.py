@@ -42,10 +42,8 @@ def main() -> None:
     args = parser.parse_args()
 
     vehicle = load_vehicle(REPO / "examples" / "rov1000.toml")
-    template = RunSpec(
-        (1.0, 0.0, 0.0),
-        vehicle.fluid_properties,
-        reference_point_m=tuple(vehicle.r_g),
+    template = RunSpec.vehicle_template(
+        vehicle,
         mesh_level=args.mesh,
         member_cells=args.member_cells,
         domain=DOMAINS["seed001"],

@@ -86,10 +86,9 @@ def payload(
     water = fluid_from_options(
         fluid, temperature_c, salinity_g_kg, rho, nu, default=vehicle.fluid_properties
     )
-    template = RunSpec(
-        (1.0, 0.0, 0.0),
+    template = RunSpec.vehicle_template(
+        vehicle,
         water,
-        reference_point_m=tuple(vehicle.r_g),
         mesh_level=mesh,
         domain=box,
         n_layers=layers,
