@@ -23,7 +23,7 @@ import json
 import math
 import shutil
 import subprocess
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -244,7 +244,7 @@ def sample_planes(case: str | Path, planes: dict[str, tuple[tuple, tuple]]) -> l
 
 
 def sample_lines(
-    case: str | Path, lines: dict[str, tuple[Sequence[float], Sequence[float], int]]
+    case: str | Path, lines: Mapping[str, tuple[Sequence[float], Sequence[float], int]]
 ) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """Sample U on straight lines ``{name: (start [m], end [m], points)}`` of the latest time.
 

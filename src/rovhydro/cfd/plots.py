@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -134,7 +135,7 @@ def field_panel(ax, tri, values, limits, label, title, xlabel, window=None, cmap
 def plot_centre_planes(
     samples: Mapping[str, PlaneSample],
     path: str | Path,
-    meshes: Mapping[str, object] | None = None,
+    meshes: Mapping[str, Any] | None = None,
     speed_m_s: float | None = None,
     title: str = "",
 ) -> Path:
@@ -147,7 +148,9 @@ def plot_centre_planes(
     names = list(samples)
     fig, axes = plt.subplots(len(names), 2, figsize=(13.0, 3.8 * len(names)), squeeze=False)
     q = None if speed_m_s is None else 0.5 * speed_m_s**2
-    values, windows, tris = {}, {}, {}
+    values: dict[str, dict[str, np.ndarray]] = {}
+    windows: dict[str, tuple[float, float, float, float] | None] = {}
+    tris = {}
     for n in names:
         s = samples[n]
         mesh = None if meshes is None else meshes.get(n)
@@ -160,7 +163,7 @@ def plot_centre_planes(
 
         tris[n] = masked_triangulation(s.points[:, 0], -s.points[:, 2], inside)
         if mesh is not None:
-            lo, hi = np.asarray(mesh.bounds, dtype=float)
+            lo, hi = np.asarray(mesh.bounds, dtype=np.float64)
             length, size = hi[0] - lo[0], float((hi - lo).max())
             windows[n] = (
                 lo[0] - 1.0 * length,

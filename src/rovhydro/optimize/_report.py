@@ -84,14 +84,14 @@ def write_study_report(
                 plot_wake(samples, out / f"wake-{_slug(model)}.png", meshes)
             )
     surveys_out = {}
-    for model in models if wake_planes else []:
+    for model in models if wake_planes is not None else []:
         surveys = {}
         for state in ("baseline", "optimum"):
             record = study.records[(model, state)]
             if record.case_dir is None:
                 raise ValueError(f"{model} {state}: run {record.id} kept no case folder")
             folder = out / "wake" / f"{_slug(model)}-{state}"
-            surveys[state] = wake_survey_of_run(record.case_dir, folder, wake_planes)
+            surveys[state] = wake_survey_of_run(record.case_dir, folder, list(wake_planes or ()))
             files[f"wake_csv_{_slug(model)}_{state}"] = str(
                 write_wake_csv(folder / WAKE_CSV, surveys[state])
             )
