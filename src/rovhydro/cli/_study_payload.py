@@ -120,6 +120,22 @@ def payload(
             f"(seed 002 Table 10: {theirs}) {agree}",
             highlight=False,
         )
+    failed = [
+        (name, r.speed_kn, record)
+        for r in study.rows
+        for name, record in (("without payload", r.without), ("with payload", r.with_))
+        if not record.has_forces
+    ]
+    for name, speed, record in failed:
+        console.print(
+            f"[red]{name} at {speed:g} kn: {record.status.value}[/] {record.message} "
+            f"(see {record.log_path}); the store keeps it failed: change the mesh settings "
+            "(e.g. --member-cells) to run it again",
+            highlight=False,
+        )
+    if failed:
+        console.print("wrote " + ", ".join(str(p) for p in files.values()))
+        raise typer.Exit(1)
     if picture:
         speed = speeds[0] if picture_speed_kn is None else picture_speed_kn
         samples = centre_plane_fields(study, speed, out)
