@@ -3,10 +3,11 @@
 Six +x CFD runs of ``examples/rov1000.toml`` (the loaded vehicle, and the same vehicle without
 its ``payload-bay``) through one campaign store, then the relative change of drag per speed
 printed beside Table 10's with its sign, agreeing or not, and the centre-plane (y = 0)
-pressure and velocity of both vehicles at one speed: ``bench-out/study-payload/``. Resumable:
+pressure and velocity of both vehicles at one speed, and the wake survey behind both at that
+speed: ``bench-out/study-payload/``. Resumable:
 re-running reads finished runs from the store.
 
-    nice -n 10 python bench/study_payload.py --mesh 1 --member-cells 1.5 --max-iterations 250
+    nice -n 10 python bench/study_payload.py --mesh 1 --member-cells 1.5 --max-iterations 150
 """
 
 from __future__ import annotations
@@ -15,7 +16,8 @@ import argparse
 import time
 from pathlib import Path
 
-from rovhydro.cfd import DOMAINS, RunSpec, StoppingRule
+from rovhydro.cfd import DOMAINS, RunSpec, StoppingRule, wake_survey, write_wake_csv
+from rovhydro.cfd.plots import plot_wake_profiles
 from rovhydro.spec import load_vehicle
 from rovhydro.study import (
     centre_plane_fields,
@@ -25,6 +27,7 @@ from rovhydro.study import (
 )
 
 REPO = Path(__file__).resolve().parents[1]
+WAKE_PLANES = (0.25, 0.5, 1.0, 2.0)
 
 
 def fmt(value: float | None) -> str:
@@ -35,7 +38,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--mesh", default="1", help="mesh level (default 1, coarse)")
     parser.add_argument("--member-cells", type=float, default=1.5)
-    parser.add_argument("--max-iterations", type=int, default=250)
+    parser.add_argument("--max-iterations", type=int, default=150)
     parser.add_argument("--window", type=int, default=50)
     parser.add_argument("--picture-speed-kn", type=float, default=2.0)
     parser.add_argument("--out", type=Path, default=REPO / "bench-out" / "study-payload")
@@ -64,6 +67,18 @@ def main() -> None:
     write_payload_study(study, args.out)
     samples = centre_plane_fields(study, args.picture_speed_kn, args.out)
     plot_payload_study(study, samples, args.picture_speed_kn, args.out)
+    # the wake behind both vehicles at the same speed (seed 002: the full compartment
+    # "significantly increased" the eddy at the tail), sampled in the copies just made
+    surveys = {}
+    for name in samples:
+        case = args.out / "fields" / name.replace(" ", "-")
+        surveys[name] = wake_survey(case, WAKE_PLANES)
+        write_wake_csv(args.out / f"wake-{name.replace(' ', '-')}.csv", surveys[name])
+    plot_wake_profiles(
+        surveys,
+        args.out / "wake-profiles.png",
+        title=f"ROV-1000 +x at {args.picture_speed_kn:g} kn: wake u/U with and without payload",
+    )
     print(f"removed for 'without payload': {', '.join(study.removed_components)}")
     print(f"mesh level {args.mesh}, members ≥ {args.member_cells:g} cells across")
     print("speed  drag without  drag with   change    Table 10   sign")
@@ -86,6 +101,12 @@ def main() -> None:
     else:
         verdict = "the sign agrees with Table 10 at some speeds only (or a run failed)"
     print(verdict)
+    for name, survey in surveys.items():
+        deficits = ", ".join(
+            f"{d:g} L {x:.3f}"
+            for d, x in zip(survey.x_over_L, survey.centre_deficit(), strict=True)
+        )
+        print(f"wake centre deficit 1 − u/U, {name}: {deficits}")
     print(f"{wall:.0f} s for the campaign (shared 2-core machine: wall times are inflated)")
     print(f"files in {args.out}")
 
