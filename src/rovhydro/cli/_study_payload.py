@@ -44,7 +44,10 @@ def payload(
     domain: str = typer.Option("seed001", help="seed001, seed002 or UP,DOWN,WIDTH,HEIGHT [L]"),
     layers: int | None = typer.Option(None, help="prism layers (default: automatic)"),
     member_cells: float | None = typer.Option(
-        None, "--member-cells", help="refine each surface kind to ≥ N cells across its members"
+        1.5,
+        "--member-cells",
+        help="refine each surface kind to ≥ N cells across its members (default 1.5: a "
+        "frame of thin bars is otherwise lost on a coarse mesh)",
     ),
     max_iterations: int = typer.Option(400, help="iteration limit per run"),
     window: int = typer.Option(50, help="averaging / stopping-rule window [iterations]"),
