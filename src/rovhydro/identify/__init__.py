@@ -35,8 +35,9 @@ from ._coupling import (
     vertical_translation_mask,
 )
 from ._energy import IdentifyWarning, energy_feeding_terms
+from ._explicit import EXPLICIT_MODELS, fit_model, own_axis_speeds
 from ._ideal import ideal_fluid_load, subtract_ideal_fluid
-from ._leastsq import FitResult, least_squares
+from ._leastsq import FitResult, LinearFit, least_squares, linear_fit
 from ._models import (
     AXIS_FORCE,
     drift_scale,
@@ -70,7 +71,9 @@ from ._policy import (
 )
 from ._prime import PrimeCoefficients, from_prime, prime_scale, to_prime
 from ._uncertainty import (
+    MODEL_FORM_ERRORS,
     GridEstimate,
+    ModelFormError,
     directional_from_table,
     grid_estimate,
     rescaling_residual,
@@ -78,7 +81,9 @@ from ._uncertainty import (
 )
 
 __all__ = [
+    "MODEL_FORM_ERRORS",
     "GridEstimate",
+    "ModelFormError",
     "directional_from_table",
     "grid_estimate",
     "rescaling_residual",
@@ -89,8 +94,10 @@ __all__ = [
     "write_force_table_netcdf",
     "AXIS_FORCE",
     "CROSS_FLOW_MOMENTS",
+    "EXPLICIT_MODELS",
     "FORCE_COLUMNS",
     "FitResult",
+    "LinearFit",
     "IdentifyWarning",
     "ForceTable",
     "IDEAL_FLUID_SOURCES",
@@ -110,6 +117,7 @@ __all__ = [
     "fit_coupling",
     "fit_cross_flow",
     "fit_drift_fourier",
+    "fit_model",
     "fit_regressors",
     "fit_summary",
     "force_table_text",
@@ -122,8 +130,10 @@ __all__ = [
     "ideal_fluid_load",
     "identify_vehicle",
     "least_squares",
+    "linear_fit",
     "linear_derivatives",
     "oblique_mask",
+    "own_axis_speeds",
     "prime_scale",
     "read_force_table",
     "regressor_columns",
