@@ -14,6 +14,7 @@ study_app = typer.Typer(
 # One module per study verb; each defines register(study_app).
 _STUDY_MODULES: list[str] = [
     "study_dimensions",
+    "study_payload",
 ]
 
 
