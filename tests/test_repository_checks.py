@@ -11,7 +11,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = (
     "spec geometry addedmass empirical cfd campaign identify vv dynamics model maneuver export "
-    "optimize characterize report"
+    "optimize study characterize report"
 ).split()
 
 
