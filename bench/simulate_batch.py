@@ -14,6 +14,8 @@ times are inflated by the other jobs; the ratios less so.
 from __future__ import annotations
 
 import argparse
+import os
+import statistics
 import time
 from pathlib import Path
 
@@ -60,6 +62,7 @@ def main() -> None:
     parser.add_argument("--vehicles", type=int, default=10000, help="batch size")
     parser.add_argument("--batch-steps", type=int, default=200)
     parser.add_argument("--loop-vehicles", type=int, default=5)
+    parser.add_argument("--repeats", type=int, default=7, help="batch timings (median)")
     args = parser.parse_args()
     print(f"numba threads: {numba_threads()}")
 
@@ -95,16 +98,31 @@ def main() -> None:
     compiled = CompiledModel.of(batch)
     compiled.rk4(xb, TAU, DT, 1)  # warm-up
     nb = args.vehicles
-    t_batch_numba = per_step(lambda n: compiled.rk4(xb, TAU, DT, n), args.batch_steps) / nb
+    # the machine is shared: the median of several repeats, wall and CPU time, with the load
+    walls, cpus = [], []
+    for _ in range(args.repeats):
+        c0, w0 = time.process_time(), time.perf_counter()
+        compiled.rk4(xb, TAU, DT, args.batch_steps)
+        walls.append((time.perf_counter() - w0) / args.batch_steps / nb)
+        cpus.append((time.process_time() - c0) / args.batch_steps / nb)
+    t_batch_numba = statistics.median(walls)
+    t_cpu = statistics.median(cpus)
     integ_b = RK4Integrator(batch, TAU, DT, 0.0, xb, backend="numpy")
     steps_np = max(5, args.batch_steps // 20)
     t_batch_numpy = per_step(lambda n: [integ_b.step() for _ in range(n)], steps_np) / nb
-    print(f"\nbatch of {nb} vehicles, per vehicle-step:")
+    load = os.getloadavg()[0]
+    threads = numba_threads()
+    print(f"\nbatch of {nb} vehicles, per vehicle-step (load average {load:.1f} on 2 cores):")
     print(f"  numpy reference (vectorised)          {t_batch_numpy * 1e6:9.3f} µs")
     print(
-        f"  numba (prange over members)           {t_batch_numba * 1e6:9.3f} µs   "
+        f"  numba (lane-blocked SIMD, {threads} threads)   {t_batch_numba * 1e6:9.3f} µs   "
         f"{t_batch_numpy / t_batch_numba:6.1f}× faster  "
-        f"(target ≤ 0.2 µs: {'met' if t_batch_numba <= 0.2e-6 else 'NOT met'})"
+        f"(target ≤ 0.2 µs: {'met' if t_batch_numba <= 0.2e-6 else 'NOT met'}; median of "
+        f"{args.repeats}, range {min(walls) * 1e6:.3f}–{max(walls) * 1e6:.3f} µs)"
+    )
+    print(
+        f"  CPU time per vehicle-step, all threads {t_cpu * 1e6:8.3f} µs → "
+        f"{t_cpu / max(threads, 1) * 1e6:.3f} µs wall on {threads} idle cores"
     )
 
     loop = 0.0

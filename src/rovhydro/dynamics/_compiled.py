@@ -259,15 +259,373 @@ if HAVE_NUMBA:
         return status
 
 
+# ---------------------------------------------------------------------------------------
+# The batch kernel: blocks of LANES members integrated in lock-step, structure of arrays
+# (every quantity an array over the block's lanes, innermost), so that LLVM vectorises each
+# statement across the members (SIMD). Matrices are kept as their nonzero entries only (the
+# union pattern over the batch: a port/starboard-symmetric vehicle has half of them zero).
+# sin/cos are the Cephes polynomials (Moshier 1989, sin.c), branch-free so they vectorise.
+# A member that fails (pitch singular, non-finite) is re-run from the start of the failing
+# step by the one-member kernel above, which gives its status exactly as before.
+# ---------------------------------------------------------------------------------------
+LANES = 32
+_FOPI = 1.27323954473516268615  # 4/π
+_DP1, _DP2, _DP3 = 7.85398125648498535156e-1, 3.77489470793079817668e-8, 2.69515142907905952645e-15
+_S0, _S1, _S2 = 1.58962301576546568060e-10, -2.50507477628578072866e-8, 2.75573136213857245213e-6
+_S3, _S4, _S5 = -1.98412698295895385996e-4, 8.33333333332211858878e-3, -1.66666666666666307295e-1
+_C0, _C1, _C2 = -1.13585365213876817300e-11, 2.08757008419747316778e-9, -2.75573141792967388112e-7
+_C3, _C4, _C5 = 2.48015872888517045348e-5, -1.38888888888730564116e-3, 4.16666666666665929218e-2
+_FAST = {"contract"}
+# rows (of LANES values each) of the block's work array
+_X, _XS, _F, _ACC, _LOAD, _NUR, _A, _C, _Z = 0, 12, 24, 36, 48, 54, 60, 66, 69
+_ROWS = 82  # FMA contraction only: no reassociation, NaN/inf kept (checked below)
+
+if HAVE_NUMBA:
+
+    @njit(cache=True, inline="always", error_model="numpy", fastmath=_FAST)
+    def _sincos(x):  # pragma: no cover - compiled
+        """(sin x, cos x) without branches (Cephes sin.c, octant reduction + minimax)."""
+        ax = abs(x)
+        y = math.floor(ax * _FOPI)
+        y += y - 2.0 * math.floor(0.5 * y)  # the even octant
+        j = y - 8.0 * math.floor(0.125 * y)  # 0, 2, 4, 6
+        z = ((ax - y * _DP1) - y * _DP2) - y * _DP3
+        zz = z * z
+        ps = z + z * zz * (((((_S0 * zz + _S1) * zz + _S2) * zz + _S3) * zz + _S4) * zz + _S5)
+        pc = (
+            1.0
+            - 0.5 * zz
+            + zz * zz * (((((_C0 * zz + _C1) * zz + _C2) * zz + _C3) * zz + _C4) * zz + _C5)
+        )
+        swap = (j == 2.0) | (j == 6.0)
+        s = pc if swap else ps
+        c = ps if swap else pc
+        s = -s if j >= 4.0 else s
+        c = -c if (j == 2.0) | (j == 4.0) else c
+        return (-s if x < 0.0 else s), c
+
+    @njit(cache=True, error_model="numpy", fastmath=_FAST)
+    def _sincos_loop(a, s, c):  # pragma: no cover - compiled
+        for i in range(a.shape[0]):
+            s[i], c[i] = _sincos(a[i])
+
+    @njit(cache=True, inline="always", error_model="numpy", fastmath=_FAST)
+    def _spmv_add(vals, ij, w, acc, v, sign):  # pragma: no cover - compiled
+        """w[acc + i] += sign · Σ M[i, j] w[v + j] over the nonzeros (rows of LANES)."""
+        for k in range(ij.shape[0]):  # unsigned offsets: no negative-index wraparound
+            oa = np.uint64((acc + ij[k, 0]) * LANES)
+            ov = np.uint64((v + ij[k, 1]) * LANES)
+            om = np.uint64(k * LANES)
+            for lane in range(np.uint64(LANES)):
+                w[oa + lane] += sign * vals[om + lane] * w[ov + lane]
+
+    @njit(cache=True, inline="always", error_model="numpy", fastmath=_FAST)
+    def _coriolis_block(w, n):  # pragma: no cover - compiled
+        """load −= C(ν)ν = [ν2 × a1; ν1 × a1 + ν2 × a2], a = Mν (rows _A), ν at rows n."""
+        A, N, LD, L = _A * LANES, n * LANES, _LOAD * LANES, LANES
+        for lane in range(LANES):
+            a1x, a1y, a1z = w[A + lane], w[A + L + lane], w[A + 2 * L + lane]
+            a2x, a2y, a2z = w[A + 3 * L + lane], w[A + 4 * L + lane], w[A + 5 * L + lane]
+            n1x, n1y, n1z = w[N + lane], w[N + L + lane], w[N + 2 * L + lane]
+            n2x, n2y, n2z = w[N + 3 * L + lane], w[N + 4 * L + lane], w[N + 5 * L + lane]
+            w[LD + lane] -= n2y * a1z - n2z * a1y
+            w[LD + L + lane] -= n2z * a1x - n2x * a1z
+            w[LD + 2 * L + lane] -= n2x * a1y - n2y * a1x
+            w[LD + 3 * L + lane] -= n1y * a1z - n1z * a1y + n2y * a2z - n2z * a2y
+            w[LD + 4 * L + lane] -= n1z * a1x - n1x * a1z + n2z * a2x - n2x * a2z
+            w[LD + 5 * L + lane] -= n1x * a1y - n1y * a1x + n2x * a2y - n2y * a2x
+
+    @njit(cache=True, inline="always", error_model="numpy", fastmath=_FAST)
+    def _zero_rows(w, row, count):  # pragma: no cover - compiled
+        for i in range(row * LANES, (row + count) * LANES):
+            w[i] = 0.0
+
+    @njit(cache=True, inline="always", error_model="numpy", fastmath=_FAST)
+    def _rhs_block(
+        w, pf, minv, msym, mrb, ma, mac, ij_minv, ij_sym, ij_rb, ij_a, ij_ac, vals, dof,
+        fidx, current,
+    ):  # fmt: skip  # pragma: no cover - compiled
+        """ẋ of one block (state at rows _XS of w) into rows _F of w; returns the number of
+        lanes that are singular or have a NaN pitch (0 means all well). Every row offset in
+        the lane loops is a constant, so LLVM proves them independent and vectorises."""
+        L = LANES
+        XS, KO, LD, NR, C = _XS * L, _F * L, _LOAD * L, _NUR * L, _C * L
+        bad = 0
+        for lane in range(LANES):
+            sphi, cphi = _sincos(w[XS + 3 * L + lane])
+            sth, cth = _sincos(w[XS + 4 * L + lane])
+            spsi, cpsi = _sincos(w[XS + 5 * L + lane])
+            bad += 0 if cth >= SINGULARITY_COS_THETA else 1  # also NaN
+            u, v, ww = w[XS + 6 * L + lane], w[XS + 7 * L + lane], w[XS + 8 * L + lane]
+            p, q, r = w[XS + 9 * L + lane], w[XS + 10 * L + lane], w[XS + 11 * L + lane]
+            r00 = cpsi * cth
+            r01 = -spsi * cphi + cpsi * sth * sphi
+            r02 = spsi * sphi + cpsi * cphi * sth
+            r10 = spsi * cth
+            r11 = cpsi * cphi + sphi * sth * spsi
+            r12 = -cpsi * sphi + sth * spsi * cphi
+            r20 = -sth
+            r21 = cth * sphi
+            r22 = cth * cphi
+            w[KO + lane] = r00 * u + r01 * v + r02 * ww
+            w[KO + L + lane] = r10 * u + r11 * v + r12 * ww
+            w[KO + 2 * L + lane] = r20 * u + r21 * v + r22 * ww
+            yaw_rate = (sphi * q + cphi * r) / cth
+            w[KO + 3 * L + lane] = p + yaw_rate * sth
+            w[KO + 4 * L + lane] = cphi * q - sphi * r
+            w[KO + 5 * L + lane] = yaw_rate
+            # restoring −g(η), Fossen 2021 Eq. 4.6
+            k0, k1, k2 = sth, -cth * sphi, -cth * cphi
+            g, m0, m1, m2 = pf[6 * L + lane], pf[7 * L + lane], pf[8 * L + lane], pf[9 * L + lane]
+            w[LD + lane] = pf[lane] - g * k0
+            w[LD + L + lane] = pf[L + lane] - g * k1
+            w[LD + 2 * L + lane] = pf[2 * L + lane] - g * k2
+            w[LD + 3 * L + lane] = pf[3 * L + lane] - (m1 * k2 - m2 * k1)
+            w[LD + 4 * L + lane] = pf[4 * L + lane] - (m2 * k0 - m0 * k2)
+            w[LD + 5 * L + lane] = pf[5 * L + lane] - (m0 * k1 - m1 * k0)
+            vc0, vc1, vc2 = pf[10 * L + lane], pf[11 * L + lane], pf[12 * L + lane]
+            cb0 = r00 * vc0 + r10 * vc1 + r20 * vc2  # R(Θ)ᵀ v_c
+            cb1 = r01 * vc0 + r11 * vc1 + r21 * vc2
+            cb2 = r02 * vc0 + r12 * vc1 + r22 * vc2
+            w[NR + lane], w[NR + L + lane], w[NR + 2 * L + lane] = u - cb0, v - cb1, ww - cb2
+            w[NR + 3 * L + lane], w[NR + 4 * L + lane], w[NR + 5 * L + lane] = p, q, r
+            w[C + lane] = q * cb2 - r * cb1  # ω × v_c^b
+            w[C + L + lane] = r * cb0 - p * cb2
+            w[C + 2 * L + lane] = p * cb1 - q * cb0
+        if current:
+            _spmv_add(mac, ij_ac, w, _LOAD, _C, -1.0)  # − M_A [ω × v_c^b; 0]
+            _zero_rows(w, _A, 6)
+            _spmv_add(mrb, ij_rb, w, _A, _XS + 6, 1.0)
+            _coriolis_block(w, _XS + 6)
+            _zero_rows(w, _A, 6)
+            _spmv_add(ma, ij_a, w, _A, _NUR, 1.0)
+            _coriolis_block(w, _NUR)
+        else:
+            _zero_rows(w, _A, 6)
+            _spmv_add(msym, ij_sym, w, _A, _XS + 6, 1.0)
+            _coriolis_block(w, _XS + 6)
+        Z = _Z * L
+        for lane in range(LANES):  # z = [1, ν_r, |ν_r|]
+            w[Z + lane] = 1.0
+        for i in range(6):
+            for lane in range(LANES):
+                nr = w[NR + i * L + lane]
+                w[Z + (1 + i) * L + lane] = nr
+                w[Z + (7 + i) * L + lane] = abs(nr)
+        width = fidx.shape[1]
+        for term in range(dof.shape[0]):  # damping: Σ value · Π z[factor]
+            od, ov = (_LOAD + dof[term]) * L, term * L
+            if width == 2:
+                od, ov = np.uint64(od), np.uint64(ov)
+                o0 = np.uint64((_Z + fidx[term, 0]) * L)
+                o1 = np.uint64((_Z + fidx[term, 1]) * L)
+                for lane in range(np.uint64(LANES)):
+                    w[od + lane] += vals[ov + lane] * w[o0 + lane] * w[o1 + lane]
+            else:
+                for lane in range(LANES):
+                    prod = vals[ov + lane]
+                    for jj in range(width):
+                        prod *= w[(_Z + fidx[term, jj]) * L + lane]
+                    w[od + lane] += prod
+        _zero_rows(w, _F + 6, 6)
+        _spmv_add(minv, ij_minv, w, _F + 6, _LOAD, 1.0)
+        return bad
+
+    @njit(cache=True, error_model="numpy", fastmath=_FAST)
+    def _rk4_block(
+        x, pf, h, k_steps, m, out, minv, msym, mrb, ma, mac, ij_minv, ij_sym, ij_rb, ij_a,
+        ij_ac, vals, dof, fidx, current,
+    ):  # fmt: skip  # pragma: no cover - compiled
+        """m records of one block x (12·LANES), in place: out[j] = x, then k_steps RK4 steps
+        with the load held. Returns 1 if a member went singular or non-finite (the block
+        stops there; the caller re-runs with the one-member kernel), else 0."""
+        L, n12 = LANES, 12 * LANES
+        w = np.zeros(_ROWS * LANES)
+        X, XS, F, ACC = _X * L, _XS * L, _F * L, _ACC * L
+        for i in range(n12):
+            w[X + i] = x[i]
+        for j in range(m):
+            for i in range(n12):
+                out[j, i] = w[X + i]
+            for _ in range(k_steps):
+                for i in range(n12):
+                    w[XS + i] = w[X + i]
+                bad = _rhs_block(
+                    w,
+                    pf,
+                    minv,
+                    msym,
+                    mrb,
+                    ma,
+                    mac,
+                    ij_minv,
+                    ij_sym,
+                    ij_rb,
+                    ij_a,
+                    ij_ac,
+                    vals,
+                    dof,
+                    fidx,
+                    current,
+                )  # k1
+                for i in range(n12):
+                    w[ACC + i] = w[F + i]
+                    w[XS + i] = w[X + i] + 0.5 * h * w[F + i]
+                bad += _rhs_block(
+                    w,
+                    pf,
+                    minv,
+                    msym,
+                    mrb,
+                    ma,
+                    mac,
+                    ij_minv,
+                    ij_sym,
+                    ij_rb,
+                    ij_a,
+                    ij_ac,
+                    vals,
+                    dof,
+                    fidx,
+                    current,
+                )  # k2
+                for i in range(n12):
+                    w[ACC + i] += 2.0 * w[F + i]
+                    w[XS + i] = w[X + i] + 0.5 * h * w[F + i]
+                bad += _rhs_block(
+                    w,
+                    pf,
+                    minv,
+                    msym,
+                    mrb,
+                    ma,
+                    mac,
+                    ij_minv,
+                    ij_sym,
+                    ij_rb,
+                    ij_a,
+                    ij_ac,
+                    vals,
+                    dof,
+                    fidx,
+                    current,
+                )  # k3
+                for i in range(n12):
+                    w[ACC + i] += 2.0 * w[F + i]
+                    w[XS + i] = w[X + i] + h * w[F + i]
+                bad += _rhs_block(
+                    w,
+                    pf,
+                    minv,
+                    msym,
+                    mrb,
+                    ma,
+                    mac,
+                    ij_minv,
+                    ij_sym,
+                    ij_rb,
+                    ij_a,
+                    ij_ac,
+                    vals,
+                    dof,
+                    fidx,
+                    current,
+                )  # k4
+                for i in range(n12):
+                    xn = w[X + i] + h / 6.0 * (w[ACC + i] + w[F + i])
+                    w[X + i] = xn
+                    bad += 0 if math.isfinite(xn) else 1
+                if bad:
+                    return 1
+        for i in range(n12):
+            x[i] = w[X + i]
+        return 0
+
+    @njit(cache=True, parallel=True, error_model="numpy")
+    def _rk4_blocks(
+        X, PF, h, k_steps, m, OUT, minv, msym, mrb, ma, mac, ij_minv, ij_sym, ij_rb, ij_a,
+        ij_ac, vals, dof, fidx, current,
+    ):  # fmt: skip  # pragma: no cover - compiled
+        """:func:`_rk4_block` over the blocks X (nb, 12·LANES) on numba's threads; OUT
+        (nb, m, 12·LANES) receives the records. Returns the failure flag per block."""
+        failed = np.zeros(X.shape[0], dtype=np.int64)
+        for b in prange(X.shape[0]):
+            failed[b] = _rk4_block(
+                X[b], PF[b], h, k_steps, m, OUT[b], minv[b], msym[b], mrb[b], ma[b], mac[b],
+                ij_minv, ij_sym, ij_rb, ij_a, ij_ac, vals[b], dof, fidx, current[b],
+            )  # fmt: skip
+        return failed
+
+
+def sincos_array(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(sin a, cos a) by the kernels' own branch-free Cephes polynomials (for the tests)."""
+    a = np.ascontiguousarray(a, dtype=float)
+    s, c = np.empty_like(a), np.empty_like(a)
+    _sincos_loop(a.ravel(), s.ravel(), c.ravel())
+    return s, c
+
+
+def _lanes(a: np.ndarray, nb: int) -> np.ndarray:
+    """(n, …) per-member values → (nb, size·LANES) blocks (component-major, lanes last),
+    the last member repeated as padding."""
+    n = a.shape[0]
+    pad = nb * LANES - n
+    if pad:
+        a = np.concatenate([a, np.repeat(a[-1:], pad, axis=0)])
+    a = a.reshape(nb, LANES, -1)
+    return np.ascontiguousarray(np.moveaxis(a, 1, -1)).reshape(nb, -1)
+
+
+def _sparse(m: np.ndarray, nb: int, columns: int = 6) -> tuple[np.ndarray, np.ndarray]:
+    """Nonzero entries of the (n, 6, 6) matrices (union pattern over the members, columns
+    below ``columns`` only): values (nb, nnz, LANES) and their indices (nnz, 2)."""
+    pattern = np.any(m != 0.0, axis=0)
+    pattern[:, columns:] = False
+    ij = np.ascontiguousarray(np.argwhere(pattern), dtype=np.int64).reshape(-1, 2)
+    return _lanes(m[:, ij[:, 0], ij[:, 1]], nb), ij
+
+
+@dataclass(frozen=True)
+class _Blocks:
+    """The parameters in the lane-blocked layout of :func:`_rk4_blocks`."""
+
+    nb: int
+    args: tuple
+    fixed: np.ndarray  # (nb, 7·LANES): W − B, first moment, current; τ is put before it
+
+    @classmethod
+    def of(cls, params: tuple) -> _Blocks:
+        minv, msym, mrb, ma, wmb, fm, vc, vals, dof, fidx, four, _length, _rho = params
+        nb = -(-minv.shape[0] // LANES)
+        minv_b, ij_minv = _sparse(minv, nb)
+        msym_b, ij_sym = _sparse(msym, nb)
+        mrb_b, ij_rb = _sparse(mrb, nb)
+        ma_b, ij_a = _sparse(ma, nb)
+        mac_b, ij_ac = _sparse(ma, nb, columns=3)
+        vc_b = _lanes(vc, nb)
+        current = np.any(vc_b != 0.0, axis=1).astype(np.int64)
+        if fidx.shape[1] == 0:  # terms without factors: constant loads
+            fidx = np.zeros((fidx.shape[0], 1), dtype=np.int64)
+        fixed = np.concatenate([wmb[:, None], fm, vc], axis=1)  # rows 6–12 of pf
+        args = (
+            minv_b, msym_b, mrb_b, ma_b, mac_b, ij_minv, ij_sym, ij_rb, ij_a, ij_ac,
+            _lanes(vals, nb), dof, fidx, current,
+        )  # fmt: skip
+        return cls(nb, args, _lanes(fixed, nb))
+
+
 @dataclass
 class CompiledModel:
     """Per-member parameter arrays of a :class:`ManeuveringModel` for the numba kernels.
 
     Build with :meth:`of`; ``shape`` is the batch shape of the states it integrates.
+    Batches of at least ``PARALLEL_MIN`` members without the Fourier drift model integrate
+    in the lane-blocked SIMD kernel (:func:`_rk4_blocks`), the others member by member.
     """
 
     shape: tuple[int, ...]
     params: tuple
+    _blocks: _Blocks | None = None
 
     @classmethod
     def of(cls, model, state_shape: tuple[int, ...] = ()) -> CompiledModel:
@@ -299,6 +657,34 @@ class CompiledModel:
             flat(d.rho, ()),
         )
         return cls(shape, params)
+
+    @property
+    def blocked(self) -> bool:
+        """Whether whole RK4 steps run in the lane-blocked batch kernel."""
+        return self.n >= PARALLEL_MIN and self.params[10].shape[-1] == 0
+
+    def blocks(self) -> _Blocks:
+        if self._blocks is None:
+            self._blocks = _Blocks.of(self.params)
+        return self._blocks
+
+    def _run_blocks(self, X: np.ndarray, TAU: np.ndarray, h: float, k: int, m: int):
+        """(records (m, n, 12), state after, ok) from the blocked kernel; ok False when a
+        member failed (the caller then re-runs with the one-member kernel)."""
+        blocks, n = self.blocks(), self.n
+        xb = _lanes(X, blocks.nb)
+        pf = np.concatenate([_lanes(TAU, blocks.nb), blocks.fixed], axis=1)
+        out = np.empty((blocks.nb, m, 12 * LANES))
+        failed = _rk4_blocks(xb, pf, float(h), int(k), int(m), out, *blocks.args)
+        if np.any(failed):
+            return None, None, False
+
+        def members(a):  # (…, nb, 12·LANES) → (…, n, 12)
+            a = a.reshape(a.shape[:-1] + (12, LANES))
+            a = np.moveaxis(a, -1, -2)
+            return a.reshape(a.shape[:-3] + (blocks.nb * LANES, 12))[..., :n, :]
+
+        return members(np.moveaxis(out, 1, 0)), np.ascontiguousarray(members(xb)), True
 
     @property
     def n(self) -> int:
@@ -339,6 +725,10 @@ class CompiledModel:
         where status 2 marks a non-finite state (x then holds the member's last values)."""
         X, TAU = self._flat(x, 12).copy(), self._flat(tau, 6)
         n = self.n
+        if self.blocked:
+            _, after, ok = self._run_blocks(X, TAU, h, int(n_steps), 1)
+            if ok:
+                return after.reshape(self.shape + (12,)), _OK
         kernel = _rk4_batch if n >= PARALLEL_MIN else _rk4_serial
         status = kernel(
             X,
@@ -370,6 +760,14 @@ class CompiledModel:
         ``out`` (m, …, 12), C-contiguous, receives the records in place when given."""
         X, TAU = self._flat(x, 12).copy(), self._flat(tau, 6)
         n = self.n
+        if self.blocked:
+            records, after, ok = self._run_blocks(X, TAU, h, k, m)
+            if ok:
+                if out is not None:
+                    out[...] = records.reshape(out.shape)
+                    records = out
+                shape = self.shape + (12,)
+                return records.reshape((m,) + shape), after.reshape(shape), _OK
         if out is None or not out.flags.c_contiguous:
             out = np.empty((m, n, 12))
         else:
