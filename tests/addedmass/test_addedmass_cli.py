@@ -36,7 +36,7 @@ def test_added_mass_verb_writes_json_and_caches(tmp_path):
     assert data["reference_point_m"] == [0.0, 0.0, 0.0]
     assert data["rho"] == pytest.approx(load_vehicle(ROV1000).fluid_properties.rho)
     assert 1200 <= data["panels"] <= 1800
-    assert len(list((tmp_path / "cache").glob("*.json"))) == 1
+    assert len(list((tmp_path / "cache").glob("*.json"))) == 2  # N and the check's N/2
     res = runner.invoke(app, args)  # second run: from the cache
     assert res.exit_code == 0 and "cache" in res.output
     # the file says what solved it, portably: no path of this machine's cache

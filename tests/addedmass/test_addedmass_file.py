@@ -31,6 +31,7 @@ KEYS = {
     "mesh_hash",
     "min_triangle_quality",
     "source",
+    "uncertainty",  # the panel-doubling check (test_addedmass_uncertainty.py)
 }
 EVEN_ODD = np.array([0, 1, 0, 1, 0, 1], dtype=bool)  # v, p, r change sign under y → −y
 
@@ -77,7 +78,7 @@ def test_cache_is_keyed_by_mesh_density_and_point(tmp_path):
     first = solve_added_mass_file(
         _box(), water, panels=PANELS, vehicle="box", cache_dir=tmp_path / "cache"
     )
-    assert first.from_cache is None and len(list((tmp_path / "cache").glob("*.json"))) == 1
+    assert first.from_cache is None and len(list((tmp_path / "cache").glob("*.json"))) == 2
     again = solve_added_mass_file(
         _box(), water, panels=PANELS, vehicle="box", cache_dir=tmp_path / "cache"
     )

@@ -101,7 +101,11 @@ def _rigid_modes(centres: np.ndarray, normals: np.ndarray, point: np.ndarray) ->
 
 
 def added_mass_bem(
-    vertices: np.ndarray, faces: np.ndarray, rho: float, reference_point_m=(0.0, 0.0, 0.0)
+    vertices: np.ndarray,
+    faces: np.ndarray,
+    rho: float,
+    reference_point_m=(0.0, 0.0, 0.0),
+    checked: bool = True,
 ) -> AddedMass:
     """6x6 added mass [SI] of a closed, outward-oriented triangle surface in unbounded fluid.
 
@@ -110,6 +114,9 @@ def added_mass_bem(
     vertices, faces : the fused, remeshed surface [m] (body frame)
     rho : fluid density [kg/m³]
     reference_point_m : point the moments and rotations refer to [m]
+    checked : refuse an asymmetric or indefinite result (:func:`symmetrised`); ``False`` for
+        the coarse solve of the panel-doubling check, which only estimates the error of the
+        fine one: it is symmetrised, ½(A + Aᵀ), without those checks (NaN is still refused)
 
     The direct method: D φ = S ∂φ/∂n for each rigid mode, A_ij = −ρ ∫ φ_j ∂φ_i/∂n dS
     (Newman 1977, Eq. 4.137; sign as Capytaine's normals), solved with one LU factorisation.
@@ -137,5 +144,11 @@ def added_mass_bem(
     bc = _rigid_modes(mesh.faces_centers, mesh.faces_normals, point)
     phi = lu_solve(lu_factor(d), s @ bc)
     raw = -rho * (bc * mesh.faces_areas[:, None]).T @ phi
-    matrix, asym = symmetrised(np.real(raw))
+    if checked:
+        matrix, asym = symmetrised(np.real(raw))
+    else:
+        a = np.real(raw)
+        if not np.all(np.isfinite(a)):
+            symmetrised(a)  # raises the NaN message
+        matrix, asym = 0.5 * (a + a.T), float(np.linalg.norm(a - a.T) / np.linalg.norm(a))
     return AddedMass(matrix, vector3(point), float(rho), int(len(faces)), asym)

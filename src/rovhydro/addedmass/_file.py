@@ -10,7 +10,10 @@ imports no later stage. Keys:
 ``asymmetry`` (‖A − Aᵀ‖/‖A‖ before symmetrising), ``vehicle``, ``fluid``, ``case`` (seed 001
 §5.2 simplification), ``mesh_hash``, ``min_triangle_quality``, ``source`` and, when the
 port/starboard symmetry was imposed, ``symmetry`` = {``imposed``,
-``largest_removed_coupling``, ``reason``}.
+``largest_removed_coupling``, ``reason``}; ``uncertainty`` = the BEM panel-doubling check
+(:mod:`._uncertainty`): {``matrix`` (6, 6) 95 % half-widths of the entries [SI],
+``difference`` A(N) − A(N/2) [SI], ``panels`` [N_coarse, N], ``refinement_ratio``, ``order``,
+``safety_factor``, ``method``}, absent when the check was not run.
 
 Solved matrices are cached by a SHA-256 of the BEM mesh, the density and the reference point
 (:func:`mesh_hash`), so a second solve of an unchanged geometry costs only the meshing.
@@ -18,6 +21,7 @@ Solved matrices are cached by a SHA-256 of the BEM mesh, the density and the ref
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import os
@@ -34,6 +38,7 @@ from rovhydro.spec import read_added_mass_file as read_added_mass_file
 
 from ._bem import AddedMass, added_mass_bem
 from ._symmetry import impose_port_starboard_symmetry
+from ._uncertainty import coarse_panels, panel_doubling_uncertainty
 from ._vehicle import BEM_SEGMENTS, DEFAULT_PANELS
 
 ADDED_MASS_JSON = "added_mass.json"
@@ -113,6 +118,7 @@ def solve_added_mass_file(
     symmetry: SymmetryPolicy = "off",
     cache_dir: Path | None = None,
     read_cache: bool = True,
+    uncertainty: bool = True,
 ) -> AddedMassSolve:
     """Fuse, remesh and solve the 6x6 M_A [SI] about ``reference_point_m`` [m]; the file record.
 
@@ -126,21 +132,16 @@ def solve_added_mass_file(
     symmetry : see :data:`SymmetryPolicy`.
     cache_dir : read a solved matrix from, and store it in, this folder (``None``: no cache).
     read_cache : ``False`` solves even when the matrix is cached (and refreshes the cache).
+    uncertainty : also solve on ~N/2 panels and record the panel-doubling uncertainty
+        (``uncertainty`` of the file; :mod:`._uncertainty`), ~1/8 of the N solve's cost.
     """
     from rovhydro.geometry import build_surface, remesh_for_bem, surface_is_symmetric
 
     point = vector3(reference_point_m)
-    bem = remesh_for_bem(build_surface(components, segments), panels)
-    key = mesh_hash(bem.mesh.vertices, bem.mesh.faces, fluid.rho, point)
-    entry = cache_dir / f"{key}.json" if cache_dir is not None else None
-    from_cache = entry if read_cache and entry is not None and entry.exists() else None
-    if from_cache is not None:
-        result = _from_dict(json.loads(from_cache.read_text(encoding="utf-8")))
-    else:
-        result = added_mass_bem(bem.mesh.vertices, bem.mesh.faces, fluid.rho, point)
-        if entry is not None:
-            entry.parent.mkdir(parents=True, exist_ok=True)
-            write_json(entry, result.to_dict(), indent=None)
+    surface = build_surface(components, segments)
+    bem = remesh_for_bem(surface, panels)
+    result, key = _solve_cached(bem, fluid.rho, point, cache_dir, read_cache, True)
+    from_cache = _cache_entry(cache_dir, key) if read_cache and result.notes.get("cached") else None
     matrix, sym = np.asarray(result.matrix, dtype=float), None
     if symmetry == "requested":
         matrix, removed = impose_port_starboard_symmetry(matrix)
@@ -150,6 +151,16 @@ def solve_added_mass_file(
     ):
         matrix, removed = impose_port_starboard_symmetry(matrix)
         sym = symmetry_record(removed, "the BEM surface maps onto itself under y → −y")
+    check = None
+    if uncertainty:
+        coarse_bem = remesh_for_bem(surface, coarse_panels(panels))
+        if len(coarse_bem.mesh.faces) < len(bem.mesh.faces):
+            coarse, _ = _solve_cached(coarse_bem, fluid.rho, point, cache_dir, read_cache, False)
+            coarse_matrix = np.asarray(coarse.matrix, dtype=float)
+            coarse_matrix[(matrix == 0.0) & (result.matrix != 0.0)] = 0.0  # symmetry imposed
+            check = panel_doubling_uncertainty(
+                matrix, coarse_matrix, len(bem.mesh.faces), len(coarse_bem.mesh.faces)
+            )
     record = added_mass_record(
         AddedMass(matrix, result.reference_point_m, result.rho, result.panels, result.asymmetry),
         vehicle=vehicle,
@@ -159,7 +170,29 @@ def solve_added_mass_file(
         case=case,
         symmetry=sym,
     )
+    if check is not None:
+        record["uncertainty"] = check
     return AddedMassSolve(record, bem, from_cache)
+
+
+def _cache_entry(cache_dir: Path | None, key: str) -> Path | None:
+    return cache_dir / f"{key}.json" if cache_dir is not None else None
+
+
+def _solve_cached(
+    bem: BemMesh, rho: float, point, cache_dir: Path | None, read_cache: bool, checked: bool
+) -> tuple[AddedMass, str]:
+    """M_A of a BEM mesh, from the cache when it holds it (``notes["cached"]`` then set)."""
+    key = mesh_hash(bem.mesh.vertices, bem.mesh.faces, rho, point)
+    entry = _cache_entry(cache_dir, key)
+    if read_cache and entry is not None and entry.exists():
+        cached = _from_dict(json.loads(entry.read_text(encoding="utf-8")))
+        return dataclasses.replace(cached, notes={"cached": True}), key
+    result = added_mass_bem(bem.mesh.vertices, bem.mesh.faces, rho, point, checked=checked)
+    if entry is not None:
+        entry.parent.mkdir(parents=True, exist_ok=True)
+        write_json(entry, result.to_dict(), indent=None)
+    return result, key
 
 
 def added_mass_record(

@@ -125,6 +125,7 @@ def simulate(
                 vehicle.name,
                 vehicle.damping_speed_range_m_s,
                 inputs,
+                added_mass_uncertainty=model_file.added_mass.uncertainty_matrix(),
                 **overrides,
             )
             for key, band in mc.summary().items():

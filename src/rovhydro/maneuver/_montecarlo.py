@@ -3,7 +3,10 @@
 The damping coefficients are drawn from a multivariate normal: each fit's joint covariance
 (``model.json``'s ``covariance`` blocks, s²(AᵀA)⁻¹ of the least squares), and for a coefficient
 outside every block with a standard error, an independent normal; coefficients without an
-uncertainty (the ``assumed`` ones) stay at their value. The samples are integrated as one
+uncertainty (the ``assumed`` ones) stay at their value. When the added mass carries the BEM
+panel-doubling uncertainty (``model.json``'s ``added_mass.uncertainty``, 95 % half-widths U),
+its entries A_ij, i ≤ j, are drawn too — named ``M_A{i}{j}`` (1-based), independent normals of
+standard deviation U_ij/1.96, A_ji = A_ij, every draw checked positive definite. The samples are integrated as one
 batch (a batch :class:`~rovhydro.dynamics.DampingModel`, the compiled RK4) where the
 scenario's load is the same for every member (speed step, turning), else one by one with the
 same runner. Each metric gets its nominal value, median and 2.5 / 97.5 % percentiles.
@@ -13,6 +16,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -31,6 +35,23 @@ from ._scenarios import (
     run_scenario,
     scenario_params,
 )
+
+COVERAGE_Z = 1.96  # 95 % half-width / standard deviation of a normal
+_ADDED_MASS_NAME = re.compile(r"M_A([1-6])([1-6])")
+
+
+def added_mass_name(i: int, j: int) -> str:
+    """The name of the sampled added-mass entry A_ij (0-based indices → ``M_A{i+1}{j+1}``)."""
+    return f"M_A{i + 1}{j + 1}"
+
+
+def added_mass_unit(name: str) -> str:
+    """SI unit of an added-mass entry ``M_Aij``: kg, kg·m or kg·m²."""
+    m = _ADDED_MASS_NAME.fullmatch(name)
+    if m is None:
+        raise ValueError(f"{name!r} is not an added-mass entry name (M_A11 … M_A66)")
+    rotational = (int(m.group(1)) > 3) + (int(m.group(2)) > 3)
+    return ("kg", "kg m", "kg m2")[rotational]
 
 
 @dataclass(frozen=True)
@@ -80,6 +101,28 @@ class CoefficientDistribution:
         mean = np.array([coefficients.value(n) for n in names])
         return cls(tuple(names), mean, cov)
 
+    def with_added_mass(
+        self, matrix: np.ndarray, uncertainty: np.ndarray | None
+    ) -> CoefficientDistribution:
+        """This distribution and the added-mass entries A_ij (i ≤ j) with a half-width
+        U_ij > 0 [SI] (95 %): independent normals, standard deviation U_ij/1.96."""
+        if uncertainty is None:
+            return self
+        u = np.asarray(uncertainty, dtype=float)
+        a = np.asarray(matrix, dtype=float)
+        pairs = [(i, j) for i in range(6) for j in range(i, 6) if u[i, j] > 0]
+        if not pairs:
+            return self
+        k, extra = len(self.names), len(pairs)
+        cov = np.zeros((k + extra, k + extra))
+        cov[:k, :k] = self.covariance
+        cov[k:, k:] = np.diag([(u[i, j] / COVERAGE_Z) ** 2 for i, j in pairs])
+        return CoefficientDistribution(
+            self.names + tuple(added_mass_name(i, j) for i, j in pairs),
+            np.concatenate([self.mean, [a[i, j] for i, j in pairs]]),
+            cov,
+        )
+
     def scaled(self, factor: float) -> CoefficientDistribution:
         """The same distribution with the covariance times ``factor`` (0: no uncertainty)."""
         return dataclasses.replace(self, covariance=self.covariance * factor)
@@ -98,17 +141,36 @@ class CoefficientDistribution:
 def with_damping_values(
     model: ManeuveringModel, names: Sequence[str], values: np.ndarray
 ) -> ManeuveringModel:
-    """``model`` with the damping coefficients ``names`` set to ``values`` (…, k): a batch
-    model when ``values`` has leading axes. Names the damping does not use are refused."""
+    """``model`` with the damping coefficients (and added-mass entries ``M_Aij``) ``names``
+    set to ``values`` (…, k): a batch model when ``values`` has leading axes. Names the
+    damping does not use are refused, and so is an added-mass draw that is not positive
+    definite."""
     d = model.damping
-    missing = [n for n in names if n not in d.names]
+    values = np.asarray(values, dtype=float)
+    entries = [(j, _ADDED_MASS_NAME.fullmatch(n)) for j, n in enumerate(names)]
+    added = [(j, int(m.group(1)) - 1, int(m.group(2)) - 1) for j, m in entries if m]
+    damping = [(j, n) for j, n in enumerate(names) if not _ADDED_MASS_NAME.fullmatch(n)]
+    missing = [n for _, n in damping if n not in d.names]
     if missing:
         raise ValueError(f"coefficients {missing} are not terms of this model's damping")
-    values = np.asarray(values, dtype=float)
     table = np.array(np.broadcast_to(d.values, values.shape[:-1] + d.values.shape[-1:]))
-    for j, name in enumerate(names):
+    for j, name in damping:
         table[..., d.names.index(name)] = values[..., j]
-    out = copy.copy(model)  # the mass-matrix caches do not depend on the damping: keep them
+    if added:
+        m_a = np.array(np.broadcast_to(model.M_A, values.shape[:-1] + (6, 6)))
+        for j, row, col in added:
+            m_a[..., row, col] = m_a[..., col, row] = values[..., j]
+        smallest = np.linalg.eigvalsh(m_a)[..., 0]
+        if np.any(smallest <= 0):
+            raise ValueError(
+                "an added-mass draw is not positive definite (smallest eigenvalue "
+                f"{float(np.min(smallest)):.3g}): the panel-doubling uncertainty of "
+                "added_mass.json is too large for its matrix; solve on more panels "
+                "(rovhydro added-mass --panels, or characterize --fidelity full)"
+            )
+        out = dataclasses.replace(model, M_A=m_a)
+    else:
+        out = copy.copy(model)  # the mass-matrix caches do not depend on the damping: keep them
     object.__setattr__(out, "damping", dataclasses.replace(d, values=table))
     return out
 
@@ -169,7 +231,7 @@ def run_monte_carlo(
     if not distribution.names:
         raise ValueError(
             "--monte-carlo: no damping coefficient of this model carries an uncertainty "
-            "(a covariance block or a std_error): identify it from data first (rovhydro "
+            "(a covariance block or a std_error), nor the added mass: identify it from data first (rovhydro "
             "characterize --forces …) or give std_error/ci95 in the vehicle's [damping]"
         )
     nominal = run_scenario(name, model, data_speed_range, None, **overrides)
@@ -278,7 +340,10 @@ def ensemble_dataset(
         data[f"coefficient {name}"] = (
             ("sample",),
             result.samples[:, j],
-            {"units": units.get(name, "1"), "long_name": f"sampled damping coefficient {name}"},
+            {
+                "units": units.get(name, "1"),
+                "long_name": f"sampled {'added-mass entry' if _ADDED_MASS_NAME.fullmatch(name) else 'damping coefficient'} {name}",
+            },
         )
     for key in result.summary():
         data[f"metric {key}"] = (
@@ -345,14 +410,20 @@ def monte_carlo_to_folder(
     data_speed_range: tuple[float, float] | None = None,
     inputs: Mapping[str, str | Path] | None = None,
     progress: Any = None,
+    added_mass_uncertainty: np.ndarray | None = None,
     **overrides: float | bool | None,
 ) -> tuple[MonteCarloResult, list[Path]]:
     """``simulate --monte-carlo N``: draw from ``coefficients`` and their ``covariance``
-    blocks, run the ensemble, write ``ensemble.nc``, the nominal files, ``metrics.json``
-    with ``"monte_carlo"`` and the banded figure into ``folder``."""
-    distribution = CoefficientDistribution.of(coefficients, covariance)
+    blocks (and the added mass from its 95 % half-widths ``added_mass_uncertainty`` (6, 6)
+    [SI], when given), run the ensemble, write ``ensemble.nc``, the nominal files,
+    ``metrics.json`` with ``"monte_carlo"`` and the banded figure into ``folder``."""
+    distribution = CoefficientDistribution.of(coefficients, covariance).with_added_mass(
+        model.M_A, added_mass_uncertainty
+    )
     result = run_monte_carlo(
         name, model, distribution, n_samples, seed, data_speed_range, progress, **overrides
     )
-    units = {c.name: c.unit for c in coefficients}
+    units = {c.name: c.unit for c in coefficients} | {
+        n: added_mass_unit(n) for n in distribution.names if _ADDED_MASS_NAME.fullmatch(n)
+    }
     return result, write_monte_carlo(result, folder, vehicle_name, units, inputs)

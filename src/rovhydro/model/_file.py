@@ -184,6 +184,30 @@ class AddedMass(BaseModel):
     model_config = ConfigDict(extra="forbid")
     matrix: Matrix6 = Field(description="M_A (6x6, positive definite) about the body origin [SI]")
     source: str = ""
+    uncertainty: Matrix6 | None = Field(
+        None,
+        description="95 % half-widths of the M_A entries about the body origin [SI], from the "
+        "BEM panel-doubling check of added_mass.json (rovhydro.addedmass); None: not known",
+    )
+    uncertainty_method: str = ""
+
+    @field_validator("uncertainty")
+    @classmethod
+    def _uncertainty_non_negative(cls, value: Matrix6 | None) -> Matrix6 | None:
+        if value is not None:
+            u = np.asarray(value, dtype=float)
+            if not np.all(np.isfinite(u)) or np.any(u < 0) or not np.allclose(u, u.T):
+                raise ValueError(
+                    "added_mass.uncertainty must be a symmetric 6x6 of finite half-widths ≥ 0 "
+                    "[SI]; remove it or write the panel-doubling check's matrix"
+                )
+        return value
+
+    def uncertainty_matrix(self) -> np.ndarray:
+        """U (6, 6) [SI]: zeros when the file carries none."""
+        if self.uncertainty is None:
+            return np.zeros((6, 6))
+        return np.array(self.uncertainty, dtype=float)
 
 
 class Thruster(BaseModel):
@@ -424,6 +448,7 @@ def model_from_vehicle(
     added_mass: np.ndarray | None = None,
     *,
     added_mass_source: str | None = None,
+    added_mass_uncertainty: dict | None = None,
     provenance: Provenance | None = None,
     covariance: list[CovarianceBlock] | None = None,
 ) -> ModelFile:
@@ -437,6 +462,8 @@ def model_from_vehicle(
         (default: the vehicle's damping only)
     added_mass : (6, 6) M_A about the body origin [SI]; default ``vehicle.added_mass_matrix()``
     added_mass_source : where ``added_mass`` came from (default: the vehicle's text)
+    added_mass_uncertainty : the ``uncertainty`` record of ``added_mass.json`` (``matrix``
+        of 95 % half-widths about the body origin [SI], ``method``), or None
     provenance : default :func:`make_provenance` with no inputs
     covariance : joint covariance of fitted coefficients, one block per fit (default none)
     """
@@ -477,7 +504,16 @@ def model_from_vehicle(
         cb_m=vehicle.cb_m,
         allow_statically_unstable=vehicle.allow_statically_unstable,
         inertia_about_cg_kg_m2=_matrix(vehicle.inertia_about_cg()),
-        added_mass=AddedMass(matrix=_matrix(m_a), source=source),
+        added_mass=AddedMass(
+            matrix=_matrix(m_a),
+            source=source,
+            uncertainty=(
+                None
+                if not added_mass_uncertainty
+                else _matrix(np.asarray(added_mass_uncertainty["matrix"], dtype=float))
+            ),
+            uncertainty_method=(added_mass_uncertainty or {}).get("method", ""),
+        ),
         damping=Damping(
             speed_range_m_s=vehicle.damping_speed_range_m_s,
             fourier_reference_length_m=vehicle.length_m if groups["fourier"] else None,
