@@ -128,3 +128,64 @@ def test_simulate_monte_carlo_writes_the_interface(identified, tmp_path):
             band["p97_5"], rel=1e-12
         )
     assert (tmp_path / "a" / "trajectory.nc").exists()
+
+
+def test_added_mass_uncertainty_is_drawn_and_scales_the_transient(identified):
+    # damping held at its values; only the added mass varies (10 % half-widths on every
+    # entry). In the horizontal-plane speed step only A11 acts: (m + A11) u̇ = f(u), so each
+    # sample's u(t) is the nominal one with time scaled by (m + A11)/(m + A11_nominal) —
+    # checked on the time to go half-way to the settled speed — and u* does not move.
+    _, coefficients, blocks, model = identified
+    u95 = 0.1 * np.abs(model.M_A)
+    distribution = (
+        CoefficientDistribution.of(coefficients, blocks).scaled(0.0).with_added_mass(model.M_A, u95)
+    )
+    assert "M_A11" in distribution.names and "M_A21" not in distribution.names  # i ≤ j
+    result = run_monte_carlo("speed-step", model, distribution, 200, seed=4)
+    a11 = result.samples[:, distribution.names.index("M_A11")]
+    assert np.std(a11) == pytest.approx(u95[0, 0] / 1.96, rel=0.15)
+    band = result.summary()["settled_u_m_s"]
+    assert band["p97_5"] - band["p2_5"] < 1e-9 * band["nominal"]
+
+    def t_half(u, t):  # half-way from the initial to the settled speed, interpolated
+        target = 0.5 * (u[0] + u[-1])
+        k = int(np.argmax(np.sign(u[-1] - u[0]) * (u - target) >= 0))
+        assert k > 0
+        return t[k - 1] + (target - u[k - 1]) / (u[k] - u[k - 1]) * (t[k] - t[k - 1])
+
+    t, u = result.trajectory.t, result.trajectory.states[..., 6]
+    nominal = t_half(result.nominal.trajectory.states[:, 6], result.nominal.trajectory.t)
+    mass = model.M_RB[0, 0]
+    for i in range(0, 200, 20):
+        expected = nominal * (mass + a11[i]) / (mass + model.M_A[0, 0])
+        assert t_half(u[:, i], t) == pytest.approx(expected, rel=2e-3)
+
+
+def test_an_indefinite_added_mass_draw_is_refused(identified):
+    _, coefficients, blocks, model = identified
+    huge = 20.0 * np.abs(model.M_A) + 10.0
+    distribution = CoefficientDistribution.of(coefficients, blocks).with_added_mass(model.M_A, huge)
+    with pytest.raises(ValueError, match="not positive definite"):
+        run_monte_carlo("speed-step", model, distribution, 50, seed=1)
+
+
+def test_model_file_carries_the_added_mass_uncertainty(identified, tmp_path):
+    from rovhydro.model import load_model
+
+    vehicle, coefficients, blocks, _ = identified
+    u95 = 0.05 * np.abs(vehicle.added_mass_matrix())
+    model = model_from_vehicle(
+        vehicle,
+        coefficients,
+        added_mass_uncertainty={"matrix": u95.tolist(), "method": "panel doubling"},
+        covariance=[CovarianceBlock(**b) for b in blocks],
+    )
+    path = write_model(model, tmp_path / "model.json")
+    back = load_model(path)
+    assert np.allclose(back.added_mass.uncertainty_matrix(), u95, rtol=1e-15)
+    assert back.added_mass.uncertainty_method == "panel doubling"
+    data = json.loads(path.read_text())
+    data["added_mass"]["uncertainty"][0][0] = -1.0
+    path.write_text(json.dumps(data))
+    with pytest.raises(ValueError, match="added_mass.uncertainty"):
+        load_model(path)
