@@ -190,3 +190,35 @@ def test_stability_json_and_the_report_section(estimate):
     turning = json.loads((out / "maneuvers/turning/metrics.json").read_text())["metrics"]
     assert len(turning["yaw_rate_per_moment"]) == len(turning["yaw_moments_nm"]) == 2
     assert "outside the data" in maneuvers or "assumed" in maneuvers  # flags beside numbers
+
+
+def test_the_report_has_the_sobol_sensitivity_of_the_maneuvers(estimate):
+    """issue 14, item 3: Sobol indices (SALib) of the maneuver metrics in report.html, with a
+    figure, from DIR/sensitivity/<scenario>/sensitivity.json."""
+    _, out = estimate
+    html = (out / "report.html").read_text()
+    assert '<h2 id="sensitivity">' in html
+    section = html.split('<h2 id="sensitivity">')[1].split("<h2")[0]
+    assert "Sobol" in section and "SALib" in section
+    turning = json.loads((out / "sensitivity/turning/sensitivity.json").read_text())
+    inputs = json.loads((out / "sensitivity/turning/sensitivity.inputs.json").read_text())
+    assert (out / "sensitivity/turning/sensitivity.png").is_file()
+    assert section.count("<img") == 1 + bool(
+        json.loads((out / "sensitivity/speed-step/sensitivity.json").read_text())
+    )
+    stds = {n: c["std"] for n, c in inputs["coefficients"].items()}
+    # physics the estimator did not produce: the estimate's fits to the (exactly quadratic)
+    # build-up have standard errors ~1e-13, so the only coefficients that vary are the
+    # assumed rotational ones (±20 %). The turn is simulated in the horizontal plane (surge,
+    # sway, yaw free; roll and pitch held), where Kp|p| and Mq|q| cannot act — their total
+    # index is exactly zero — and Nr|r| carries all of every metric's variance (1 exactly;
+    # estimated here at N = 128).
+    assert stds["Kp|p|"] > 0 and stds["Mq|q|"] > 0 and stds["Nr|r|"] > 0
+    assert turning
+    for metric, by in turning.items():
+        assert by["Kp|p|"]["ST"] == pytest.approx(0.0, abs=1e-9), metric
+        assert by["Mq|q|"]["ST"] == pytest.approx(0.0, abs=1e-9), metric
+        assert by["Nr|r|"]["ST"] == pytest.approx(1.0, abs=0.15), metric
+        row = f'<td class="text">{metric}</td><td class="text">Nr|r|</td>'
+        assert row in section  # the most influential coefficient is listed in the report
+    assert len(inputs["model_sha256"]) == 64 and inputs["evaluations"] == 128 * (len(stds) + 2)

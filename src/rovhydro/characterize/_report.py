@@ -18,12 +18,18 @@ from rovhydro.spec import FORCES, CoefficientSet
 from ._compare import compare_with_experiment
 from ._forces import FORCES_CSV
 from ._identification import FITS_JSON
-from ._model import MANEUVERS_DIR, SCENARIOS
+from ._model import MANEUVERS_DIR, MODEL_JSON, SCENARIOS
 from ._stability import STABILITY_JSON, STABILITY_PNG, maneuver_flags, stability_warning
 from ._stages import StageRecord
 from ._surfaces import PROPERTIES_JSON, VIEWS_DIR, read_added_mass
 
 REPORT_HTML = "report.html"
+# the report's global sensitivity: scenarios integrated as one batch, SALib's base sample N
+# (N·(D + 2) maneuvers for D coefficients: ~1 800 for the example, ~8 s each on 2 cores)
+SENSITIVITY_DIR = "sensitivity"
+SENSITIVITY_SCENARIOS = ("speed-step", "turning")
+SENSITIVITY_SAMPLES = 128
+SENSITIVITY_ROWS = 3  # the most influential coefficients listed per metric
 SUMMARY_JSON = "summary.json"
 AXES = (("u", "X", "surge (±x)"), ("v", "Y", "sway (±y)"), ("w", "Z", "heave (±z)"))
 MANEUVER_CAPTIONS = {
@@ -223,6 +229,80 @@ def _stability_section(data, out_dir: Path, png_figure) -> None:
         )
 
 
+def _sensitivity_indices(out_dir: Path, model_file: ModelFile, scenario: str) -> dict:
+    """The Sobol indices of one scenario: ``DIR/sensitivity/<scenario>/sensitivity.json``
+    when it was computed for this ``model.json`` (its hash in ``sensitivity.inputs.json``),
+    else computed now with SALib at :data:`SENSITIVITY_SAMPLES` and written there."""
+    from rovhydro.maneuver import run_sensitivity, write_sensitivity
+    from rovhydro.maneuver._sensitivity import SENSITIVITY_JSON
+
+    from ._stages import file_hash
+
+    folder = out_dir / SENSITIVITY_DIR / scenario
+    model_hash = file_hash(out_dir / MODEL_JSON)
+    side = folder / "sensitivity.inputs.json"
+    if (folder / SENSITIVITY_JSON).is_file() and side.is_file():
+        inputs = json.loads(side.read_text(encoding="utf-8"))
+        if inputs.get("model_sha256") == model_hash:
+            return json.loads((folder / SENSITIVITY_JSON).read_text(encoding="utf-8"))
+    result = run_sensitivity(
+        scenario,
+        model_file.maneuvering_model(),
+        model_file.coefficients(),
+        model_file.covariance,
+        SENSITIVITY_SAMPLES,
+        seed=0,
+        data_speed_range=model_file.vehicle().damping_speed_range_m_s,
+    )
+    write_sensitivity(result, folder, {"model_sha256": model_hash})
+    return result.indices
+
+
+def _sensitivity_section(data, out_dir: Path, model_file: ModelFile, png_figure) -> None:
+    """Sobol indices (SALib) of the maneuver metrics over the coefficients' distributions:
+    a heat map per scenario and the most influential coefficients of each metric."""
+    from ._plots import plot_sensitivity
+
+    quiet = []
+    for scenario in SENSITIVITY_SCENARIOS:
+        indices = _sensitivity_indices(out_dir, model_file, scenario)
+        if not indices:
+            quiet.append(scenario)
+            continue
+        png = plot_sensitivity(
+            indices,
+            out_dir / SENSITIVITY_DIR / scenario / "sensitivity.png",
+            f"{scenario}: total Sobol index ST of each metric",
+        )
+        data.sensitivity_figures.append(
+            png_figure(png, f"{scenario}: share of each metric's variance due to each coefficient")
+        )
+        for metric, by_coefficient in indices.items():
+            ranked = sorted(by_coefficient.items(), key=lambda item: -item[1]["ST"])
+            for name, s in ranked[:SENSITIVITY_ROWS]:
+                data.sensitivity.append(
+                    {"scenario": scenario, "metric": metric, "coefficient": name, **s}
+                )
+    data.sensitivity_note = (
+        "Sobol indices (SALib: Saltelli sampling, base N = "
+        f"{SENSITIVITY_SAMPLES}, N·(D + 2) maneuvers; rovhydro.maneuver.run_sensitivity) of "
+        "each maneuver metric over the damping coefficients as independent normals: a fitted "
+        "coefficient with its standard error, an assumed one with ±20 % of its value (1σ). S1: "
+        "the share of the metric's variance the coefficient explains alone; ST: with its "
+        "interactions. At this N the indices are estimates good to about ±0.1 (N = 32 or 64 "
+        "gave S1 0.45–0.6 where the exact value is 1); run `rovhydro sensitivity "
+        "DIR/model.json --samples 512` for more. Rows: the "
+        f"{SENSITIVITY_ROWS} coefficients of largest ST per metric; sensitivity/<scenario>/ "
+        "holds sensitivity.json and the figure."
+    ) + (
+        f" No metric of {', '.join(quiet)} varies over these distributions (the coefficients "
+        "that act there were fitted with a standard error near zero, as to an exactly "
+        "quadratic build-up): no index to show."
+        if quiet
+        else ""
+    )
+
+
 def _audit_rows(out_dir: Path) -> list[dict]:
     """One row per audited CFD run of ``numerics.json`` (its worst surface kind)."""
     path = out_dir / "numerics.json"
@@ -396,6 +476,7 @@ def build_report_data(
     _stability_section(data, out_dir, png_figure)
     data.mesh_audits = _audit_rows(out_dir)
     data.uncertainty, data.uncertainty_note = _uncertainty_rows(out_dir, experiment)
+    _sensitivity_section(data, out_dir, model_file, png_figure)
     for name in SCENARIOS:
         folder = out_dir / MANEUVERS_DIR / name
         if (folder / f"{name}.png").exists():

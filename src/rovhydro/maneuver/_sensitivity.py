@@ -124,9 +124,12 @@ def run_sensitivity(
     return SensitivityResult(name, indices, names, mean, std, assumed, len(x))
 
 
-def write_sensitivity(result: SensitivityResult, folder: str | Path) -> list[Path]:
+def write_sensitivity(
+    result: SensitivityResult, folder: str | Path, extra: Mapping[str, Any] | None = None
+) -> list[Path]:
     """``sensitivity.json`` ({METRIC: {COEFFICIENT: {"S1", "ST"}}}) and
-    ``sensitivity.inputs.json`` (what was varied, how); returns the paths."""
+    ``sensitivity.inputs.json`` (what was varied, how, and ``extra`` keys such as the model's
+    hash); returns the paths."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     main = folder / SENSITIVITY_JSON
@@ -142,5 +145,5 @@ def write_sensitivity(result: SensitivityResult, folder: str | Path) -> list[Pat
         },
     }  # fmt: skip
     side = folder / "sensitivity.inputs.json"
-    write_json(side, inputs)
+    write_json(side, dict(inputs) | dict(extra or {}))
     return [main, side]

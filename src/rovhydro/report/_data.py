@@ -87,3 +87,8 @@ class ReportData:
     mesh_audits: list[dict[str, Any]] = field(default_factory=list)
     uncertainty: list[dict[str, Any]] = field(default_factory=list)
     uncertainty_note: str = ""
+    # issue 14: Sobol indices of the maneuver metrics over the coefficients' distributions
+    # (rows: scenario, metric, coefficient, S1, ST), one figure per scenario
+    sensitivity: list[dict[str, Any]] = field(default_factory=list)
+    sensitivity_figures: list[Figure] = field(default_factory=list)
+    sensitivity_note: str = ""
