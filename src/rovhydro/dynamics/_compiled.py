@@ -340,7 +340,7 @@ if HAVE_NUMBA:
         for i in range(row * LANES, (row + count) * LANES):
             w[i] = 0.0
 
-    @njit(cache=True, inline="always", error_model="numpy", fastmath=_FAST)
+    @njit(cache=True, error_model="numpy", fastmath=_FAST)
     def _rhs_block(
         w, pf, minv, msym, mrb, ma, mac, ij_minv, ij_sym, ij_rb, ij_a, ij_ac, vals, dof,
         fidx, current,
