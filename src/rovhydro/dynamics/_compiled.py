@@ -265,8 +265,8 @@ if HAVE_NUMBA:
 # statement across the members (SIMD). Matrices are kept as their nonzero entries only (the
 # union pattern over the batch: a port/starboard-symmetric vehicle has half of them zero).
 # sin/cos are the Cephes polynomials (Moshier 1989, sin.c), branch-free so they vectorise.
-# A member that fails (pitch singular, non-finite) is re-run from the start of the failing
-# step by the one-member kernel above, which gives its status exactly as before.
+# When a member fails (pitch singular, non-finite) the whole call is re-run by the one-member
+# kernels above, which give its status and the other members' states exactly as before.
 # ---------------------------------------------------------------------------------------
 LANES = 32
 _FOPI = 1.27323954473516268615  # 4/π
@@ -275,10 +275,11 @@ _S0, _S1, _S2 = 1.58962301576546568060e-10, -2.50507477628578072866e-8, 2.755731
 _S3, _S4, _S5 = -1.98412698295895385996e-4, 8.33333333332211858878e-3, -1.66666666666666307295e-1
 _C0, _C1, _C2 = -1.13585365213876817300e-11, 2.08757008419747316778e-9, -2.75573141792967388112e-7
 _C3, _C4, _C5 = 2.48015872888517045348e-5, -1.38888888888730564116e-3, 4.16666666666665929218e-2
-_FAST = {"contract"}
-# rows (of LANES values each) of the block's work array
+_FAST = {"contract"}  # FMA contraction only: no reassociation, NaN/inf kept (checked below)
+# rows (of LANES values each) of the block's work array: state, stage state, stage ẋ, RK4
+# sum, load, ν_r, Mν, ω × v_c^b, damping factors z
 _X, _XS, _F, _ACC, _LOAD, _NUR, _A, _C, _Z = 0, 12, 24, 36, 48, 54, 60, 66, 69
-_ROWS = 82  # FMA contraction only: no reassociation, NaN/inf kept (checked below)
+_ROWS = 82
 
 if HAVE_NUMBA:
 
@@ -341,13 +342,12 @@ if HAVE_NUMBA:
             w[i] = 0.0
 
     @njit(cache=True, error_model="numpy", fastmath=_FAST)
-    def _rhs_block(
-        w, pf, minv, msym, mrb, ma, mac, ij_minv, ij_sym, ij_rb, ij_a, ij_ac, vals, dof,
-        fidx, current,
-    ):  # fmt: skip  # pragma: no cover - compiled
+    def _rhs_block(w, pf, p):  # pragma: no cover - compiled
         """ẋ of one block (state at rows _XS of w) into rows _F of w; returns the number of
         lanes that are singular or have a NaN pitch (0 means all well). Every row offset in
-        the lane loops is a constant, so LLVM proves them independent and vectorises."""
+        the lane loops is a constant, so LLVM proves them independent and vectorises. ``p``:
+        the block's parameters (see :class:`_Blocks`)."""
+        minv, msym, mrb, ma, mac, ij_minv, ij_sym, ij_rb, ij_a, ij_ac, vals, dof, fidx, current = p
         L = LANES
         XS, KO, LD, NR, C = _XS * L, _F * L, _LOAD * L, _NUR * L, _C * L
         bad = 0
@@ -432,10 +432,7 @@ if HAVE_NUMBA:
         return bad
 
     @njit(cache=True, error_model="numpy", fastmath=_FAST)
-    def _rk4_block(
-        x, pf, h, k_steps, m, out, minv, msym, mrb, ma, mac, ij_minv, ij_sym, ij_rb, ij_a,
-        ij_ac, vals, dof, fidx, current,
-    ):  # fmt: skip  # pragma: no cover - compiled
+    def _rk4_block(x, pf, h, k_steps, m, out, p):  # pragma: no cover - compiled
         """m records of one block x (12·LANES), in place: out[j] = x, then k_steps RK4 steps
         with the load held. Returns 1 if a member went singular or non-finite (the block
         stops there; the caller re-runs with the one-member kernel), else 0."""
@@ -450,87 +447,19 @@ if HAVE_NUMBA:
             for _ in range(k_steps):
                 for i in range(n12):
                     w[XS + i] = w[X + i]
-                bad = _rhs_block(
-                    w,
-                    pf,
-                    minv,
-                    msym,
-                    mrb,
-                    ma,
-                    mac,
-                    ij_minv,
-                    ij_sym,
-                    ij_rb,
-                    ij_a,
-                    ij_ac,
-                    vals,
-                    dof,
-                    fidx,
-                    current,
-                )  # k1
+                bad = _rhs_block(w, pf, p)  # k1
                 for i in range(n12):
                     w[ACC + i] = w[F + i]
                     w[XS + i] = w[X + i] + 0.5 * h * w[F + i]
-                bad += _rhs_block(
-                    w,
-                    pf,
-                    minv,
-                    msym,
-                    mrb,
-                    ma,
-                    mac,
-                    ij_minv,
-                    ij_sym,
-                    ij_rb,
-                    ij_a,
-                    ij_ac,
-                    vals,
-                    dof,
-                    fidx,
-                    current,
-                )  # k2
+                bad += _rhs_block(w, pf, p)  # k2
                 for i in range(n12):
                     w[ACC + i] += 2.0 * w[F + i]
                     w[XS + i] = w[X + i] + 0.5 * h * w[F + i]
-                bad += _rhs_block(
-                    w,
-                    pf,
-                    minv,
-                    msym,
-                    mrb,
-                    ma,
-                    mac,
-                    ij_minv,
-                    ij_sym,
-                    ij_rb,
-                    ij_a,
-                    ij_ac,
-                    vals,
-                    dof,
-                    fidx,
-                    current,
-                )  # k3
+                bad += _rhs_block(w, pf, p)  # k3
                 for i in range(n12):
                     w[ACC + i] += 2.0 * w[F + i]
                     w[XS + i] = w[X + i] + h * w[F + i]
-                bad += _rhs_block(
-                    w,
-                    pf,
-                    minv,
-                    msym,
-                    mrb,
-                    ma,
-                    mac,
-                    ij_minv,
-                    ij_sym,
-                    ij_rb,
-                    ij_a,
-                    ij_ac,
-                    vals,
-                    dof,
-                    fidx,
-                    current,
-                )  # k4
+                bad += _rhs_block(w, pf, p)  # k4
                 for i in range(n12):
                     xn = w[X + i] + h / 6.0 * (w[ACC + i] + w[F + i])
                     w[X + i] = xn
@@ -550,10 +479,11 @@ if HAVE_NUMBA:
         (nb, m, 12·LANES) receives the records. Returns the failure flag per block."""
         failed = np.zeros(X.shape[0], dtype=np.int64)
         for b in prange(X.shape[0]):
-            failed[b] = _rk4_block(
-                X[b], PF[b], h, k_steps, m, OUT[b], minv[b], msym[b], mrb[b], ma[b], mac[b],
-                ij_minv, ij_sym, ij_rb, ij_a, ij_ac, vals[b], dof, fidx, current[b],
+            p = (
+                minv[b], msym[b], mrb[b], ma[b], mac[b], ij_minv, ij_sym, ij_rb, ij_a, ij_ac,
+                vals[b], dof, fidx, current[b],
             )  # fmt: skip
+            failed[b] = _rk4_block(X[b], PF[b], h, k_steps, m, OUT[b], p)
         return failed
 
 
