@@ -105,3 +105,11 @@ def test_solve_added_mass_file_records_the_check():
         .record.keys()
         .isdisjoint({"uncertainty"})
     )
+
+
+def test_no_coarser_mesh_leaves_a_note_instead_of_an_uncertainty():
+    # 100 panels is the remesher's floor: the check's N/2 mesh is the same mesh
+    body = [Box("hull", "frame", size_m=(1.0, 0.6, 0.4))]
+    record = solve_added_mass_file(body, Fluid.fresh(15.0), panels=100, vehicle="box").record
+    assert "uncertainty" not in record
+    assert record["uncertainty_note"].startswith("panel-doubling check not run")

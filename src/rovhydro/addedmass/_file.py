@@ -13,7 +13,8 @@ port/starboard symmetry was imposed, ``symmetry`` = {``imposed``,
 ``largest_removed_coupling``, ``reason``}; ``uncertainty`` = the BEM panel-doubling check
 (:mod:`._uncertainty`): {``matrix`` (6, 6) 95 % half-widths of the entries [SI],
 ``difference`` A(N) − A(N/2) [SI], ``panels`` [N_coarse, N], ``refinement_ratio``, ``order``,
-``safety_factor``, ``method``}, absent when the check was not run.
+``safety_factor``, ``method``}, absent when the check was not run (``uncertainty_note`` then
+says why: e.g. an imported surface that cannot be remeshed to half the panels).
 
 Solved matrices are cached by a SHA-256 of the BEM mesh, the density and the reference point
 (:func:`mesh_hash`), so a second solve of an unchanged geometry costs only the meshing.
@@ -151,10 +152,15 @@ def solve_added_mass_file(
     ):
         matrix, removed = impose_port_starboard_symmetry(matrix)
         sym = symmetry_record(removed, "the BEM surface maps onto itself under y → −y")
-    check = None
+    check, note = None, None
     if uncertainty:
-        coarse_bem = remesh_for_bem(surface, coarse_panels(panels))
-        if len(coarse_bem.mesh.faces) < len(bem.mesh.faces):
+        try:
+            coarse_bem = remesh_for_bem(surface, coarse_panels(panels))
+        except ValueError as err:  # e.g. an imported surface that cannot be made that coarse
+            coarse_bem, note = None, f"panel-doubling check not run: {err}"
+        if coarse_bem is not None and len(coarse_bem.mesh.faces) >= len(bem.mesh.faces):
+            note = "panel-doubling check not run: the surface is not coarser at half the panels"
+        elif coarse_bem is not None:
             coarse, _ = _solve_cached(coarse_bem, fluid.rho, point, cache_dir, read_cache, False)
             coarse_matrix = np.asarray(coarse.matrix, dtype=float)
             coarse_matrix[(matrix == 0.0) & (result.matrix != 0.0)] = 0.0  # symmetry imposed
@@ -172,6 +178,8 @@ def solve_added_mass_file(
     )
     if check is not None:
         record["uncertainty"] = check
+    if note is not None:
+        record["uncertainty_note"] = note
     return AddedMassSolve(record, bem, from_cache)
 
 
