@@ -3,7 +3,8 @@
 The fused, remeshed vehicle surface (``rovhydro.geometry``) at infinite frequency without a
 free surface; symmetrised only after an asymmetry check, checked positive definite, movable
 between reference points. One ``added_mass.json`` schema with its writer, reader and the
-content-addressed solve cache (``_file``). Analytic references (sphere, Lamb's prolate
+content-addressed solve cache (``_file``). The BEM panel-doubling uncertainty of every entry
+(``_uncertainty``: N/2 vs N panels, Roache's two-grid GCI). Analytic references (sphere, Lamb's prolate
 spheroid) for tests.
 
 Depends on: rovhydro.spec, rovhydro.geometry (imported when a solve runs; capytaine, numpy,
@@ -24,6 +25,7 @@ from ._file import (
     write_added_mass_file,
 )
 from ._symmetry import impose_port_starboard_symmetry
+from ._uncertainty import moved_uncertainty, panel_doubling_uncertainty
 from ._vehicle import DEFAULT_PANELS, vehicle_added_mass
 
 __all__ = [
@@ -40,6 +42,8 @@ __all__ = [
     "lamb_prolate_coefficients",
     "mesh_hash",
     "move_added_mass",
+    "moved_uncertainty",
+    "panel_doubling_uncertainty",
     "read_added_mass_file",
     "solve_added_mass_file",
     "sphere_added_mass",
