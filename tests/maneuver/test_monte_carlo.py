@@ -189,3 +189,21 @@ def test_model_file_carries_the_added_mass_uncertainty(identified, tmp_path):
     path.write_text(json.dumps(data))
     with pytest.raises(ValueError, match="added_mass.uncertainty"):
         load_model(path)
+
+
+def test_added_mass_draws_that_are_not_positive_definite_are_drawn_again(identified):
+    # half-widths as large as the diagonal itself (characterize's coarse estimate mesh gives
+    # 0.6–1.3 ×): many raw draws would have a negative diagonal; every kept one is physical
+    _, coefficients, blocks, model = identified
+    u95 = 1.2 * np.abs(model.M_A)
+    distribution = CoefficientDistribution.of(coefficients, blocks).with_added_mass(model.M_A, u95)
+    result = run_monte_carlo("speed-step", model, distribution, 100, seed=3)
+    assert result.redrawn > 0
+    names = distribution.names
+    for i in range(100):
+        m_a = np.array(model.M_A)
+        for j, name in enumerate(names):
+            if name.startswith("M_A"):
+                r, c = int(name[3]) - 1, int(name[4]) - 1
+                m_a[r, c] = m_a[c, r] = result.samples[i, j]
+        assert np.linalg.eigvalsh(m_a)[0] > 0

@@ -186,6 +186,7 @@ class MonteCarloResult:
     trajectory: Trajectory  # (n_t, n, 12) the members' trajectories (same time grid)
     metrics: list[dict]  # per sample
     seed: int | None
+    redrawn: int = 0  # added-mass draws redrawn for not being positive definite
 
     def summary(self) -> dict[str, dict[str, float]]:
         """``{METRIC: {"nominal", "median", "p2_5", "p97_5"}}`` for every numeric metric."""
@@ -236,13 +237,56 @@ def run_monte_carlo(
         )
     nominal = run_scenario(name, model, data_speed_range, None, **overrides)
     rng = np.random.default_rng(seed)
-    samples = distribution.sample(n_samples, rng)
+    samples, redrawn = _physical_samples(model, distribution, n_samples, rng)
     trajectory, members = run_ensemble(
         name, model, distribution.names, samples, data_speed_range, progress, True, **overrides
     )
     if trajectory is None:  # kept: keep_trajectory is True
         raise RuntimeError("run_ensemble returned no trajectory")
-    return MonteCarloResult(name, nominal, distribution.names, samples, trajectory, members, seed)
+    return MonteCarloResult(
+        name, nominal, distribution.names, samples, trajectory, members, seed, redrawn
+    )
+
+
+MAX_REDRAWS = 50  # rounds of redrawing the added-mass draws that are not positive definite
+
+
+def _added_mass_smallest_eigenvalue(
+    model: ManeuveringModel, names: Sequence[str], samples: np.ndarray
+) -> np.ndarray:
+    m_a = np.array(np.broadcast_to(model.M_A, samples.shape[:-1] + (6, 6)))
+    for j, name in enumerate(names):
+        m = _ADDED_MASS_NAME.fullmatch(name)
+        if m:
+            row, col = int(m.group(1)) - 1, int(m.group(2)) - 1
+            m_a[..., row, col] = m_a[..., col, row] = samples[..., j]
+    return np.linalg.eigvalsh(m_a)[..., 0]
+
+
+def _physical_samples(
+    model: ManeuveringModel,
+    distribution: CoefficientDistribution,
+    n: int,
+    rng: np.random.Generator,
+) -> tuple[np.ndarray, int]:
+    """(n, k) draws and how many were redrawn: an added-mass draw that is not positive
+    definite (no fluid has negative kinetic energy) is drawn again, which truncates the
+    normal to the physical matrices; refused when that keeps failing."""
+    samples = distribution.sample(n, rng)
+    if not any(_ADDED_MASS_NAME.fullmatch(name) for name in distribution.names):
+        return samples, 0
+    redrawn = 0
+    for _ in range(MAX_REDRAWS):
+        bad = _added_mass_smallest_eigenvalue(model, distribution.names, samples) <= 0
+        if not bad.any():
+            return samples, redrawn
+        redrawn += int(bad.sum())
+        samples[bad] = distribution.sample(int(bad.sum()), rng)
+    raise ValueError(
+        f"added-mass draws stay not positive definite after {MAX_REDRAWS} redraws: the "
+        "panel-doubling uncertainty of added_mass.json is too large for its matrix; solve on "
+        "more panels (rovhydro added-mass --panels, or characterize --fidelity full)"
+    )
 
 
 def run_ensemble(
@@ -391,6 +435,7 @@ def write_monte_carlo(
         "monte_carlo_samples": len(result.metrics),
         "monte_carlo_seed": result.seed,
         "monte_carlo_coefficients": list(result.names),
+        "monte_carlo_added_mass_redrawn": result.redrawn,
     }
     written = write_maneuver(
         result.nominal, folder, vehicle_name, attrs=attrs, extra_metrics=extra, band=band
