@@ -207,3 +207,27 @@ def test_added_mass_draws_that_are_not_positive_definite_are_drawn_again(identif
                 r, c = int(name[3]) - 1, int(name[4]) - 1
                 m_a[r, c] = m_a[c, r] = result.samples[i, j]
         assert np.linalg.eigvalsh(m_a)[0] > 0
+
+
+def test_a_vehicle_toml_brings_its_added_mass_files_uncertainty(tmp_path):
+    # the example's added_mass.json given a panel-doubling record about another point c: the
+    # model of the TOML carries U about the body origin, recomputed here by moving both
+    # matrices to the origin first (Fossen 2021, Eq. 3.42) and forming the GCI
+    from rovhydro.addedmass import move_added_mass, panel_doubling_uncertainty
+    from rovhydro.model import load_model
+
+    record = json.loads((EXAMPLE.parent / "sjtu-4500m-model.added_mass.json").read_text())
+    fine = np.array(record["matrix"])
+    coarse = fine * (1.0 + 0.05 * np.sign(fine))
+    c = (0.2, 0.0, -0.1)
+    record["matrix"] = move_added_mass(fine, (0, 0, 0), c).tolist()  # the file about c
+    record["reference_point_m"] = list(c)
+    record["uncertainty"] = panel_doubling_uncertainty(
+        move_added_mass(fine, (0, 0, 0), c), move_added_mass(coarse, (0, 0, 0), c), 3000, 1500
+    )
+    (tmp_path / "sjtu-4500m-model.added_mass.json").write_text(json.dumps(record))
+    (tmp_path / "v.toml").write_text(EXAMPLE.read_text())
+    u = load_model(tmp_path / "v.toml").added_mass.uncertainty_matrix()
+    expected = 3.0 * np.abs(fine - coarse) / (math.sqrt(2.0) - 1.0)
+    assert np.allclose(u, expected, rtol=1e-9, atol=1e-9 * np.abs(expected).max())
+    assert np.abs(u).max() > 0

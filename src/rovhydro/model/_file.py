@@ -633,12 +633,35 @@ def load_model(path: str | Path) -> ModelFile:
     """A vehicle TOML or a ``model.json`` → its :class:`ModelFile`, read once.
 
     A ``.json`` file is read as a model file; anything else as a vehicle TOML, whose own
-    damping and added mass make the model (provenance: the TOML and its hash).
+    damping and added mass make the model (provenance: the TOML and its hash). An
+    ``added_mass_file`` with the panel-doubling ``uncertainty`` brings it along, moved to the
+    body origin and scaled by the density as the matrix is.
     """
     path = Path(path)
     if path.suffix.lower() == ".json":
         return read_model(path)
-    return model_from_vehicle(load_vehicle(path), provenance=make_provenance({"vehicle": path}))
+    vehicle = load_vehicle(path)
+    return model_from_vehicle(
+        vehicle,
+        added_mass_uncertainty=_file_uncertainty(vehicle),
+        provenance=make_provenance({"vehicle": path}),
+    )
+
+
+def _file_uncertainty(vehicle: Vehicle) -> dict | None:
+    """The ``uncertainty`` of the vehicle's ``added_mass_file`` about the body origin, or None."""
+    if vehicle.added_mass_file is None:
+        return None
+    from rovhydro.addedmass import moved_uncertainty, read_added_mass_file
+
+    record = read_added_mass_file(Path(vehicle.base_dir) / str(vehicle.added_mass_file))
+    check = record.get("uncertainty")
+    if not isinstance(check, dict) or "difference" not in check:
+        return None
+    moved = moved_uncertainty(check, record.get("reference_point_m", (0.0, 0.0, 0.0)), (0, 0, 0))
+    rho = record.get("rho")
+    scale = vehicle.fluid_properties.rho / float(rho) if rho else 1.0  # M_A ∝ ρ (spec rescales)
+    return moved | {"matrix": (np.asarray(moved["matrix"]) * scale).tolist()}
 
 
 def load_vehicle_or_model(path: str | Path) -> tuple[Vehicle, CoefficientSet]:
