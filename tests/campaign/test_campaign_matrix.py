@@ -153,3 +153,77 @@ def test_run_id_changes_with_everything_that_changes_the_answer():
         )
         == base
     )
+
+
+def test_oblique_runs_of_a_plane_share_one_mesh_and_their_mirrors_its_record(cube_stl):
+    """Drift ±30°, ±60° and α ±20° at one level: the computed β runs form one group (their
+    mirrors carry the same directions), the α runs another; straight runs mesh alone."""
+    from rovhydro.campaign import (
+        oblique_horizontal_matrix,
+        oblique_vertical_matrix,
+        plan_campaign,
+        straight_line_matrix,
+    )
+    from rovhydro.cfd import RunSpec
+    from rovhydro.spec import Fluid
+
+    runs = (
+        straight_line_matrix([1.0], ["+x"], 0)
+        + oblique_horizontal_matrix([1.0], [-60.0, -30.0, 30.0, 60.0], 0)
+        + oblique_vertical_matrix([1.0], [-20.0, 20.0], 0)
+    )
+    template = RunSpec((1.0, 0.0, 0.0), Fluid.fresh(16))
+    import tempfile
+    from pathlib import Path
+
+    with tempfile.TemporaryDirectory() as tmp:
+        plan = plan_campaign(Path(tmp), cube_stl, runs, template, openfoam="OpenFOAM test")
+        alone = plan_campaign(
+            Path(tmp) / "alone",
+            cube_stl,
+            runs,
+            template,
+            openfoam="OpenFOAM test",
+            share_meshes=False,
+        )
+    by_label = {p.run.label: p for p in plan.runs}
+    assert by_label["+x 1 m/s"].shared_directions is None
+    h = [p for p in plan.runs if p.run.kind == "oblique-h"]
+    computed = [p for p in h if p.mirror_of is None]
+    assert len(computed) == 2 and all(p.shared_directions == h[0].shared_directions for p in h)
+    assert len(h[0].shared_directions) == 2  # the two computed drift angles
+    v = [p for p in plan.runs if p.run.kind == "oblique-v"]
+    assert v[0].shared_directions == v[1].shared_directions != h[0].shared_directions
+    assert len(v[0].shared_directions) == 2  # no top/bottom symmetry: both α computed
+    # the shared mesh is part of what a run is: other ids than the one-mesh-a-run plan
+    ids = {p.run.label: p.id for p in alone.runs}
+    assert ids["+x 1 m/s"] == by_label["+x 1 m/s"].id
+    assert all(ids[p.run.label] != p.id for p in h + v)
+    task = plan.task(computed[0])
+    assert task.mesh_store == str(plan.directory / "meshes") and task.shared_directions
+
+
+def test_quick_starts_each_plane_mesh_first_and_ends_on_the_coarse_runs(cube_stl, tmp_path):
+    """The start order of the quick matrix: one run of each plane first (its mesh is made
+    while the rest run), the finest level with the rotations first, the planes' other runs,
+    then the coarser grid-study levels."""
+    from rovhydro.campaign import plan_campaign
+    from rovhydro.campaign._driver import _mesh_order
+    from rovhydro.cfd import RunSpec
+    from rovhydro.characterize import campaign_runs, fidelity
+    from rovhydro.spec import Fluid
+
+    fid = fidelity("quick")
+    runs = campaign_runs(fid)
+    template = RunSpec((1.0, 0.0, 0.0), Fluid.fresh(16))
+    plan = plan_campaign(tmp_path, cube_stl, runs, template, openfoam="OpenFOAM test")
+    order = _mesh_order([p for p in plan.runs if p.mirror_of is None])
+    kinds = [p.run.kind for p in order]
+    assert sorted(kinds[:2]) == ["oblique-h", "oblique-v"]
+    levels = [p.run.mesh_level for p in order]
+    finest = fid.mesh_level
+    last_fine = max(i for i, lvl in enumerate(levels) if lvl == finest)
+    assert all(lvl < finest for lvl in levels[last_fine + 1 :])
+    assert levels[last_fine + 1 :] and levels[: last_fine + 1] == [finest] * (last_fine + 1)
+    assert kinds[2] == "rotation" and kinds[last_fine].startswith("oblique")
+    assert len(order) == len({p.id for p in order})  # every run once

@@ -73,6 +73,12 @@ class MeshPlan:
     wake_e3: tuple[float, float, float]
     location_in_mesh: tuple[float, float, float]
     symmetry_axis: int | None = None  # faces normal to it: the symmetryPlane patch ``span``
+    # further wake boxes (origin, span, e1, e3) of a mesh shared by several flow directions
+    extra_wakes: tuple = ()
+    mesh_length_m: float | None = None  # flow length that sized the first cell (shared mesh)
+    # blockMesh multi-grading per axis, ((length fraction, cell fraction, expansion), ...):
+    # uniform cells over the refinement boxes, growing towards the far field (shared mesh)
+    grading: tuple | None = None
 
 
 def write_record(case: Path, record: dict) -> dict:
@@ -102,13 +108,21 @@ def plan_mesh(
     spec: RunSpec,
     background_extent_m: float | None = None,
     symmetry_axis: int | None = None,
+    shared_directions: np.ndarray | None = None,
 ) -> MeshPlan:
     """Size the background box and the refinement boxes for ``vertices`` (n, 3) [m].
 
     ``background_extent_m``: the extent the background cell scales with (default: the body's
     largest). ``symmetry_axis``: a quasi-2-D case — along that axis the domain is two
     background cells wide between symmetry planes, and the body may pass through them.
+    ``shared_directions``: unit freestream directions (m, 3) of runs that share one mesh (the
+    oblique runs of a plane): the box is the union of each direction's box, there is one wake
+    box per direction, and the flow length (first cell, layers) is the largest of them, so
+    the mesh is the same for each of them; the spec's own direction gives the reference
+    length and area.
     """
+    if shared_directions is not None:
+        return _shared_plan(vertices, spec, background_extent_m, np.asarray(shared_directions))
     lo, hi = vertices.min(axis=0), vertices.max(axis=0)
     centre, extent = 0.5 * (lo + hi), hi - lo
     d = spec.flow_direction
@@ -158,6 +172,87 @@ def plan_mesh(
     )
 
 
+def _shared_plan(
+    vertices: np.ndarray, spec: RunSpec, background_extent_m: float | None, dirs: np.ndarray
+) -> MeshPlan:
+    """The plan of a mesh shared by the flow directions ``dirs`` (see :func:`plan_mesh`)."""
+    from dataclasses import replace
+
+    if dirs.ndim != 2 or dirs.shape[1] != 3 or len(dirs) == 0:
+        raise ValueError("shared_directions: give an (m, 3) array of flow directions")
+    own = plan_mesh(vertices, spec, background_extent_m)
+    plans = [
+        plan_mesh(vertices, replace(spec, velocity=tuple(-spec.speed * d / np.linalg.norm(d))))
+        for d in dirs
+    ]
+    h = own.background_cell_m
+    centre = 0.5 * (np.array(own.body_lower) + np.array(own.body_upper))
+    lower = np.min([p.lower for p in plans], axis=0)
+    upper = np.max([p.upper for p in plans], axis=0)
+    # each plan has whole cells either side of the centre: so has the union
+    n_minus = np.rint((centre - lower) / h).astype(int)
+    n_plus = np.rint((upper - centre) / h).astype(int)
+    wakes = tuple((p.wake_origin, p.wake_span, p.wake_e1, p.wake_e3) for p in plans)
+    # the refinement boxes (near body, every wake) with a margin for the level transitions
+    points = [np.array(own.body_lower) - 0.25 * max(p.flow_length_m for p in plans)]
+    points.append(np.array(own.body_upper) + 0.25 * max(p.flow_length_m for p in plans))
+    for origin, span, u1, u3 in wakes:
+        e1, e3 = np.array(u1), np.array(u3)
+        axes = np.column_stack([e1, np.cross(e3, e1), e3])
+        for k in np.ndindex(2, 2, 2):
+            points.append(np.array(origin) + axes @ (np.array(k) * np.array(span)))
+    corners = np.array(points)
+    margin = (NEAR_LEVEL + 2) * h
+    core_minus = np.minimum(np.ceil((centre - corners.min(axis=0) + margin) / h), n_minus)
+    core_plus = np.minimum(np.ceil((corners.max(axis=0) - centre + margin) / h), n_plus)
+    grading: list[tuple] = []
+    cells: list[int] = []
+    for i in range(3):
+        lo_len, hi_len = (n_minus[i] - core_minus[i]) * h, (n_plus[i] - core_plus[i]) * h
+        n_lo, r_lo = _growth(lo_len, h)
+        n_hi, r_hi = _growth(hi_len, h)
+        segments = [(lo_len, n_lo, 1.0 / r_lo ** max(n_lo - 1, 0))] if n_lo else []
+        segments.append(
+            ((core_minus[i] + core_plus[i]) * h, int(core_minus[i] + core_plus[i]), 1.0)
+        )
+        segments += [(hi_len, n_hi, r_hi ** max(n_hi - 1, 0))] if n_hi else []
+        cells.append(int(sum(n for _, n, _ in segments)))
+        grading.append(tuple((float(a), float(n), float(e)) for a, n, e in segments))
+    return replace(
+        own,
+        lower=vector3(centre - n_minus * h),
+        upper=vector3(centre + n_plus * h),
+        cells=(cells[0], cells[1], cells[2]),
+        grading=tuple(grading),
+        wake_origin=wakes[0][0],
+        wake_span=wakes[0][1],
+        wake_e1=wakes[0][2],
+        wake_e3=wakes[0][3],
+        extra_wakes=wakes[1:],
+        location_in_mesh=vector3(centre - n_minus * h + np.array([0.5137, 0.4719, 0.4523]) * h),
+        mesh_length_m=max(p.flow_length_m for p in plans),
+    )
+
+
+GROWTH_RATIO = 1.15  # cell to cell in the graded far field of a shared mesh
+
+
+def _growth(length_m: float, first_m: float) -> tuple[int, float]:
+    """Cells and cell-to-cell ratio (≤ :data:`GROWTH_RATIO`) that fill ``length_m`` with a
+    geometric series whose first cell is ``first_m``; (0, 1) for no length."""
+    if length_m <= 0.5 * first_m:
+        return 0, 1.0
+    n = max(
+        1, math.ceil(math.log1p(length_m * (GROWTH_RATIO - 1) / first_m) / math.log(GROWTH_RATIO))
+    )
+    lo, hi = 1.0, GROWTH_RATIO
+    for _ in range(60):  # bisection on h (r^n − 1)/(r − 1) = length
+        r = 0.5 * (lo + hi)
+        total = first_m * n if r == 1.0 else first_m * (r**n - 1) / (r - 1)
+        lo, hi = (r, hi) if total < length_m else (lo, r)
+    return n, 0.5 * (lo + hi)
+
+
 def _vec(a) -> tuple[float, ...]:
     return tuple(float(x) for x in a)
 
@@ -187,12 +282,22 @@ def _block_mesh(plan: MeshPlan) -> dict:
                 ", ", " "
             )
         )
+    grading = "(1 1 1)"
+    if plan.grading is not None:  # blockMesh multi-grading: ((length cells expansion) ...)
+        grading = (
+            "("
+            + " ".join(
+                "(" + " ".join(f"({a:.9g} {n:.9g} {e:.9g})" for a, n, e in axis) + ")"
+                for axis in plan.grading
+            )
+            + ")"
+        )
     return {
         "scale": 1,
         "vertices": [_vec(c) for c in corners],
         "blocks": [
             f"hex (0 1 2 3 4 5 6 7) ({plan.cells[0]} {plan.cells[1]} {plan.cells[2]}) "
-            "simpleGrading (1 1 1)"
+            f"simpleGrading {grading}"
         ],
         "edges": [],
         "boundary": boundary,
@@ -201,7 +306,7 @@ def _block_mesh(plan: MeshPlan) -> dict:
 
 
 def _snappy(plan: MeshPlan, spec: RunSpec, first_cell: float, levels: dict[str, int]) -> dict:
-    near = 0.25 * plan.flow_length_m
+    near = 0.25 * (plan.mesh_length_m or plan.flow_length_m)
     regions = {
         kind: {"level": (level, level)} for kind, level in levels.items() if level != SURFACE_LEVEL
     }
@@ -230,6 +335,16 @@ def _snappy(plan: MeshPlan, spec: RunSpec, first_cell: float, levels: dict[str, 
                 "e1": _vec(plan.wake_e1),
                 "e3": _vec(plan.wake_e3),
             },
+            **{
+                f"wake{i}": {
+                    "type": "searchableRotatedBox",
+                    "origin": _vec(origin),
+                    "span": _vec(span),
+                    "e1": _vec(e1),
+                    "e3": _vec(e3),
+                }
+                for i, (origin, span, e1, e3) in enumerate(plan.extra_wakes, start=1)
+            },
         },
         "castellatedMeshControls": {
             "maxLocalCells": 2_000_000,
@@ -248,6 +363,10 @@ def _snappy(plan: MeshPlan, spec: RunSpec, first_cell: float, levels: dict[str, 
             "refinementRegions": {
                 "nearBody": {"mode": "inside", "levels": ((1e15, NEAR_LEVEL),)},
                 "wake": {"mode": "inside", "levels": ((1e15, WAKE_LEVEL),)},
+                **{
+                    f"wake{i}": {"mode": "inside", "levels": ((1e15, WAKE_LEVEL),)}
+                    for i in range(1, len(plan.extra_wakes) + 1)
+                },
             },
             "locationInMesh": _vec(plan.location_in_mesh),
             "allowFreeStandingZoneFaces": True,
@@ -338,13 +457,18 @@ def write_body_case(
     symmetry_axis: int | None = None,
     audit_stl: str | Path | None = None,
     time_step_s: float | None = None,
+    shared_directions: np.ndarray | None = None,
 ) -> dict:
     """Write a complete case for the body in ``stl_path`` and return its record.
 
-    ``background_extent_m`` and ``symmetry_axis``: see :func:`plan_mesh`; ``audit_stl``: the
+    ``background_extent_m`` (default: ``spec.background_extent_m``) and ``symmetry_axis``:
+    see :func:`plan_mesh`; ``audit_stl``: the
     surface the mesh audit compares with (default: ``stl_path``; a body that passes through
     the symmetry planes is audited against its part inside the domain); ``time_step_s``: Δt
-    of a transient (pimpleFoam) run [s] (default 0.005 L/U, seed 001 §3.2).
+    of a transient (pimpleFoam) run [s] (default 0.005 L/U, seed 001 §3.2);
+    ``shared_directions``: the flow directions of the runs sharing this case's mesh
+    (:func:`plan_mesh`): their meshing dictionaries are identical, so ``run_case`` with a
+    mesh store meshes once for all of them.
 
     The record (also written as ``rovhydro-case.json``) holds the run specification, the
     mesh plan, the first-cell height and its source: the exact parameters that made the case.
@@ -358,7 +482,8 @@ def write_body_case(
     surface = read_stl(stl)
     if len(surface.vertices) == 0:
         raise ValueError(f"{stl}: the STL holds no triangles")
-    plan = plan_mesh(np.asarray(surface.vertices), spec, background_extent_m, symmetry_axis)
+    extent = background_extent_m if background_extent_m is not None else spec.background_extent_m
+    plan = plan_mesh(np.asarray(surface.vertices), spec, extent, symmetry_axis, shared_directions)
     from ._audit import member_thickness_m, stl_solids
 
     solids = stl_solids(stl)
@@ -366,7 +491,11 @@ def write_body_case(
     thickness = {k: member_thickness_m(every, t) for k, t in solids.items()}
     levels = surface_levels(thickness, plan.background_cell_m, spec.member_cells)
     first_cell, source = first_cell_height_m(
-        spec.speed, plan.flow_length_m, spec.target_y_plus, spec.fluid, spec.wall_treatment
+        spec.speed,
+        plan.mesh_length_m or plan.flow_length_m,
+        spec.target_y_plus,
+        spec.fluid,
+        spec.wall_treatment,
     )
     (case / "constant" / "triSurface").mkdir(parents=True, exist_ok=True)
     shutil.copyfile(stl, case / "constant" / "triSurface" / "body.stl")

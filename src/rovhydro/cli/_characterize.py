@@ -13,7 +13,7 @@ from ._common import console, friendly_errors
 from ._progress import progress_bar
 
 EXECUTOR_HELP = (
-    "CFD runs: local (one run on up to 2 ranks), local:JOBSxNP (e.g. local:1x2), "
+    "CFD runs: local (two runs at a time on 1 rank each), local:JOBSxNP (e.g. local:1x2), "
     "dask:tcp://HOST:PORT or dask-local:N"
 )
 

@@ -35,8 +35,9 @@ from ._coupling import (
     vertical_translation_mask,
 )
 from ._energy import IdentifyWarning, energy_feeding_terms
+from ._explicit import EXPLICIT_MODELS, fit_model, own_axis_speeds
 from ._ideal import ideal_fluid_load, subtract_ideal_fluid
-from ._leastsq import FitResult, least_squares
+from ._leastsq import FitResult, LinearFit, least_squares, linear_fit
 from ._models import (
     AXIS_FORCE,
     drift_scale,
@@ -93,8 +94,10 @@ __all__ = [
     "write_force_table_netcdf",
     "AXIS_FORCE",
     "CROSS_FLOW_MOMENTS",
+    "EXPLICIT_MODELS",
     "FORCE_COLUMNS",
     "FitResult",
+    "LinearFit",
     "IdentifyWarning",
     "ForceTable",
     "IDEAL_FLUID_SOURCES",
@@ -114,6 +117,7 @@ __all__ = [
     "fit_coupling",
     "fit_cross_flow",
     "fit_drift_fourier",
+    "fit_model",
     "fit_regressors",
     "fit_summary",
     "force_table_text",
@@ -126,8 +130,10 @@ __all__ = [
     "ideal_fluid_load",
     "identify_vehicle",
     "least_squares",
+    "linear_fit",
     "linear_derivatives",
     "oblique_mask",
+    "own_axis_speeds",
     "prime_scale",
     "read_force_table",
     "regressor_columns",
