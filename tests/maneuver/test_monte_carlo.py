@@ -128,3 +128,106 @@ def test_simulate_monte_carlo_writes_the_interface(identified, tmp_path):
             band["p97_5"], rel=1e-12
         )
     assert (tmp_path / "a" / "trajectory.nc").exists()
+
+
+def test_added_mass_uncertainty_is_drawn_and_scales_the_transient(identified):
+    # damping held at its values; only the added mass varies (10 % half-widths on every
+    # entry). In the horizontal-plane speed step only A11 acts: (m + A11) u̇ = f(u), so each
+    # sample's u(t) is the nominal one with time scaled by (m + A11)/(m + A11_nominal) —
+    # checked on the time to go half-way to the settled speed — and u* does not move.
+    _, coefficients, blocks, model = identified
+    u95 = 0.1 * np.abs(model.M_A)
+    distribution = (
+        CoefficientDistribution.of(coefficients, blocks).scaled(0.0).with_added_mass(model.M_A, u95)
+    )
+    assert "M_A11" in distribution.names and "M_A21" not in distribution.names  # i ≤ j
+    result = run_monte_carlo("speed-step", model, distribution, 200, seed=4)
+    a11 = result.samples[:, distribution.names.index("M_A11")]
+    assert np.std(a11) == pytest.approx(u95[0, 0] / 1.96, rel=0.15)
+    band = result.summary()["settled_u_m_s"]
+    assert band["p97_5"] - band["p2_5"] < 1e-9 * band["nominal"]
+
+    def t_half(u, t):  # half-way from the initial to the settled speed, interpolated
+        target = 0.5 * (u[0] + u[-1])
+        k = int(np.argmax(np.sign(u[-1] - u[0]) * (u - target) >= 0))
+        assert k > 0
+        return t[k - 1] + (target - u[k - 1]) / (u[k] - u[k - 1]) * (t[k] - t[k - 1])
+
+    t, u = result.trajectory.t, result.trajectory.states[..., 6]
+    nominal = t_half(result.nominal.trajectory.states[:, 6], result.nominal.trajectory.t)
+    mass = model.M_RB[0, 0]
+    for i in range(0, 200, 20):
+        expected = nominal * (mass + a11[i]) / (mass + model.M_A[0, 0])
+        assert t_half(u[:, i], t) == pytest.approx(expected, rel=2e-3)
+
+
+def test_an_indefinite_added_mass_draw_is_refused(identified):
+    _, coefficients, blocks, model = identified
+    huge = 20.0 * np.abs(model.M_A) + 10.0
+    distribution = CoefficientDistribution.of(coefficients, blocks).with_added_mass(model.M_A, huge)
+    with pytest.raises(ValueError, match="not positive definite"):
+        run_monte_carlo("speed-step", model, distribution, 50, seed=1)
+
+
+def test_model_file_carries_the_added_mass_uncertainty(identified, tmp_path):
+    from rovhydro.model import load_model
+
+    vehicle, coefficients, blocks, _ = identified
+    u95 = 0.05 * np.abs(vehicle.added_mass_matrix())
+    model = model_from_vehicle(
+        vehicle,
+        coefficients,
+        added_mass_uncertainty={"matrix": u95.tolist(), "method": "panel doubling"},
+        covariance=[CovarianceBlock(**b) for b in blocks],
+    )
+    path = write_model(model, tmp_path / "model.json")
+    back = load_model(path)
+    assert np.allclose(back.added_mass.uncertainty_matrix(), u95, rtol=1e-15)
+    assert back.added_mass.uncertainty_method == "panel doubling"
+    data = json.loads(path.read_text())
+    data["added_mass"]["uncertainty"][0][0] = -1.0
+    path.write_text(json.dumps(data))
+    with pytest.raises(ValueError, match="added_mass.uncertainty"):
+        load_model(path)
+
+
+def test_added_mass_draws_that_are_not_positive_definite_are_drawn_again(identified):
+    # half-widths as large as the diagonal itself (characterize's coarse estimate mesh gives
+    # 0.6–1.3 ×): many raw draws would have a negative diagonal; every kept one is physical
+    _, coefficients, blocks, model = identified
+    u95 = 1.2 * np.abs(model.M_A)
+    distribution = CoefficientDistribution.of(coefficients, blocks).with_added_mass(model.M_A, u95)
+    result = run_monte_carlo("speed-step", model, distribution, 100, seed=3)
+    assert result.redrawn > 0
+    names = distribution.names
+    for i in range(100):
+        m_a = np.array(model.M_A)
+        for j, name in enumerate(names):
+            if name.startswith("M_A"):
+                r, c = int(name[3]) - 1, int(name[4]) - 1
+                m_a[r, c] = m_a[c, r] = result.samples[i, j]
+        assert np.linalg.eigvalsh(m_a)[0] > 0
+
+
+def test_a_vehicle_toml_brings_its_added_mass_files_uncertainty(tmp_path):
+    # the example's added_mass.json given a panel-doubling record about another point c: the
+    # model of the TOML carries U about the body origin, recomputed here by moving both
+    # matrices to the origin first (Fossen 2021, Eq. 3.42) and forming the GCI
+    from rovhydro.addedmass import move_added_mass, panel_doubling_uncertainty
+    from rovhydro.model import load_model
+
+    record = json.loads((EXAMPLE.parent / "sjtu-4500m-model.added_mass.json").read_text())
+    fine = np.array(record["matrix"])
+    coarse = fine * (1.0 + 0.05 * np.sign(fine))
+    c = (0.2, 0.0, -0.1)
+    record["matrix"] = move_added_mass(fine, (0, 0, 0), c).tolist()  # the file about c
+    record["reference_point_m"] = list(c)
+    record["uncertainty"] = panel_doubling_uncertainty(
+        move_added_mass(fine, (0, 0, 0), c), move_added_mass(coarse, (0, 0, 0), c), 3000, 1500
+    )
+    (tmp_path / "sjtu-4500m-model.added_mass.json").write_text(json.dumps(record))
+    (tmp_path / "v.toml").write_text(EXAMPLE.read_text())
+    u = load_model(tmp_path / "v.toml").added_mass.uncertainty_matrix()
+    expected = 3.0 * np.abs(fine - coarse) / (math.sqrt(2.0) - 1.0)
+    assert np.allclose(u, expected, rtol=1e-9, atol=1e-9 * np.abs(expected).max())
+    assert np.abs(u).max() > 0

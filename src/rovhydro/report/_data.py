@@ -87,6 +87,11 @@ class ReportData:
     mesh_audits: list[dict[str, Any]] = field(default_factory=list)
     uncertainty: list[dict[str, Any]] = field(default_factory=list)
     uncertainty_note: str = ""
+    # issue 14: Sobol indices of the maneuver metrics over the coefficients' distributions
+    # (rows: scenario, metric, coefficient, S1, ST), one figure per scenario
+    sensitivity: list[dict[str, Any]] = field(default_factory=list)
+    sensitivity_figures: list[Figure] = field(default_factory=list)
+    sensitivity_note: str = ""
     # issue 17: drag coefficient against Re per motion (seed 001 Fig. 16): rows dof,
     # direction, n, re_min, re_max, cd_min, cd_max, cd_mean, spread, verdict; its figure
     drag_reynolds: list[dict[str, Any]] = field(default_factory=list)
