@@ -21,8 +21,8 @@ from ._common import (
     TemperatureOption,
     ViscosityOption,
     console,
-    fluid_from_options,
     friendly_errors,
+    vehicle_run_template,
 )
 from ._progress import progress_bar
 
@@ -160,13 +160,10 @@ def run(
     )
     from rovhydro.cfd import (
         OpenFoamNotFoundError,
-        RunSpec,
-        StoppingRule,
         WallTreatment,
         domain_from_text,
         write_vehicle_stl,
     )
-    from rovhydro.spec import load_vehicle
 
     section = _matrix_section(spec_toml)
     overrides = {
@@ -189,19 +186,21 @@ def run(
     section.setdefault("mesh", "coarse")
     runs = matrix_from_mapping(section)
     box = domain_from_text(domain)
-    vehicle = load_vehicle(vehicle_toml)
-    water = fluid_from_options(
-        fluid, temperature_c, salinity_g_kg, rho, nu, default=vehicle.fluid_properties
-    )
-    template = RunSpec.vehicle_template(
-        vehicle,
-        water,
+    vehicle, template = vehicle_run_template(
+        vehicle_toml,
+        fluid,
+        temperature_c,
+        salinity_g_kg,
+        rho,
+        nu,
+        tolerance=tolerance,
+        window=window,
+        max_iterations=max_iterations,
         turbulence_model=turbulence,
         wall_treatment=WallTreatment(wall),
         domain=box,
         n_layers=layers,
         n_procs=np_,
-        stopping=StoppingRule(tolerance, window, max_iterations),
     )
     if executor == "dask" or dask_scheduler is not None or dask_local is not None:
         if dask_scheduler is None and dask_local is None:

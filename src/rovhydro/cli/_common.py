@@ -74,6 +74,33 @@ def fluid_from_options(
     return fluid_from_mapping(data, field="--fluid")
 
 
+def vehicle_run_template(
+    vehicle_toml: Path,
+    fluid: str | None,
+    temperature_c: float | None,
+    salinity_g_kg: float | None,
+    rho: float | None,
+    nu: float | None,
+    *,
+    tolerance: float,
+    window: int,
+    max_iterations: int,
+    **settings: Any,
+):
+    """The vehicle of ``vehicle_toml`` and the CFD run template of a verb's options: its fluid
+    (the CLI fluid flags, else the vehicle's own), the stopping rule and ``settings``
+    (``rovhydro.cfd.RunSpec.vehicle_template``, the one home of a vehicle's run settings)."""
+    from rovhydro.cfd import RunSpec, StoppingRule
+    from rovhydro.spec import load_vehicle
+
+    vehicle = load_vehicle(vehicle_toml)
+    water = fluid_from_options(
+        fluid, temperature_c, salinity_g_kg, rho, nu, default=vehicle.fluid_properties
+    )
+    stopping = StoppingRule(tolerance, window, max_iterations)
+    return vehicle, RunSpec.vehicle_template(vehicle, water, stopping=stopping, **settings)
+
+
 # --- output folders: say what is replaced, leave no stale file of an earlier run -------------
 MANIFEST = ".rovhydro-output.json"
 

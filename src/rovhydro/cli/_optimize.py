@@ -226,29 +226,30 @@ def run(
 ) -> None:
     """Optimise buoyancy-block geometry against CFD drag; cached, resumable; before/after report."""
     from rovhydro.campaign import LocalExecutor
-    from rovhydro.cfd import RunSpec, StoppingRule, domain_from_text, mesh_level, parse_wake_planes
+    from rovhydro.cfd import domain_from_text, mesh_level, parse_wake_planes
     from rovhydro.optimize import parse_objective, run_study, write_study_report
-    from rovhydro.spec import load_vehicle
 
-    from ._common import fluid_from_options
+    from ._common import vehicle_run_template
 
     planes = None if wake_planes is None else parse_wake_planes(wake_planes)
     parameters = [parse_param(p) for p in params]
     speeds = parse_speeds(speed)
     parse_objective(objective)
     box = domain_from_text(domain)
-    vehicle = load_vehicle(vehicle_toml)
-    water = fluid_from_options(
-        fluid, temperature_c, salinity_g_kg, rho, nu, default=vehicle.fluid_properties
-    )
-    template = RunSpec.vehicle_template(
-        vehicle,
-        water,
+    vehicle, template = vehicle_run_template(
+        vehicle_toml,
+        fluid,
+        temperature_c,
+        salinity_g_kg,
+        rho,
+        nu,
+        tolerance=tolerance,
+        window=window,
+        max_iterations=max_iterations,
         mesh_level=mesh_level(mesh),
         domain=box,
         n_layers=layers,
         n_procs=np_,
-        stopping=StoppingRule(tolerance, window, max_iterations),
     )
     with _EvaluationBar(budget, progress) as report:
         study = run_study(

@@ -15,8 +15,8 @@ from ._common import (
     TemperatureOption,
     ViscosityOption,
     console,
-    fluid_from_options,
     friendly_errors,
+    vehicle_run_template,
 )
 from ._progress import progress_bar
 
@@ -78,9 +78,9 @@ def dimensions(
     """Stretch the surface along one body axis per scale, run each through the campaign store,
     and fit C_D = c0·(L/L0)^a·(B/B0)^b·(H/H0)^c beside seed 001 Table 7 and Eq. 16."""
     from rovhydro.campaign import LocalExecutor
-    from rovhydro.cfd import RunSpec, StoppingRule, domain_from_text, mesh_level
+    from rovhydro.cfd import domain_from_text, mesh_level
     from rovhydro.geometry import CASE_REMOVES
-    from rovhydro.spec import direction_vector, load_vehicle
+    from rovhydro.spec import direction_vector
     from rovhydro.study import (
         parse_dimensions,
         parse_scales,
@@ -97,18 +97,20 @@ def dimensions(
     except ValueError:
         raise ValueError(f"--direction {direction!r}: use one of +x -x +y -y +z -z") from None
     box = domain_from_text(domain)
-    vehicle = load_vehicle(vehicle_toml)
-    water = fluid_from_options(
-        fluid, temperature_c, salinity_g_kg, rho, nu, default=vehicle.fluid_properties
-    )
-    template = RunSpec.vehicle_template(
-        vehicle,
-        water,
+    vehicle, template = vehicle_run_template(
+        vehicle_toml,
+        fluid,
+        temperature_c,
+        salinity_g_kg,
+        rho,
+        nu,
+        tolerance=tolerance,
+        window=window,
+        max_iterations=max_iterations,
         mesh_level=mesh_level(mesh),
         domain=box,
         n_layers=layers,
         n_procs=np_,
-        stopping=StoppingRule(tolerance, window, max_iterations),
         member_cells=member_cells,
     )
     with _ScaleBar(progress) as bar:

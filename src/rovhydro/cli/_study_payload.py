@@ -13,8 +13,8 @@ from ._common import (
     TemperatureOption,
     ViscosityOption,
     console,
-    fluid_from_options,
     friendly_errors,
+    vehicle_run_template,
 )
 
 
@@ -70,8 +70,7 @@ def payload(
 ) -> None:
     """X-direction drag of the vehicle with and without its payload beside seed 002 Table 10."""
     from rovhydro.campaign import LocalExecutor
-    from rovhydro.cfd import DOMAINS, RunSpec, StoppingRule, domain_from_text
-    from rovhydro.spec import load_vehicle
+    from rovhydro.cfd import DOMAINS, domain_from_text
     from rovhydro.study import (
         centre_plane_fields,
         payload_pair,
@@ -84,21 +83,23 @@ def payload(
     if picture_speed_kn is not None and picture and picture_speed_kn not in speeds:
         raise ValueError(f"--picture-speed-kn {picture_speed_kn:g}: not one of --speeds-kn")
     box = DOMAINS.get(domain) or domain_from_text(domain)
-    vehicle = load_vehicle(vehicle_toml)
-    payload_pair(vehicle, remove)  # a bad --remove is refused before any run
-    water = fluid_from_options(
-        fluid, temperature_c, salinity_g_kg, rho, nu, default=vehicle.fluid_properties
-    )
-    template = RunSpec.vehicle_template(
-        vehicle,
-        water,
+    vehicle, template = vehicle_run_template(
+        vehicle_toml,
+        fluid,
+        temperature_c,
+        salinity_g_kg,
+        rho,
+        nu,
+        tolerance=tolerance,
+        window=window,
+        max_iterations=max_iterations,
         mesh_level=mesh,
         domain=box,
         n_layers=layers,
         member_cells=member_cells,
         n_procs=np_,
-        stopping=StoppingRule(tolerance, window, max_iterations),
     )
+    payload_pair(vehicle, remove)  # a bad --remove is refused before any run
     with _CampaignBar(2 * len(speeds), progress) as bar:
         study = run_payload_study(
             vehicle,
