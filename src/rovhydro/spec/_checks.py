@@ -108,7 +108,8 @@ def check_damping_entries(damping: Mapping[str, Any]) -> None:
                 f"it in the added mass instead: added_mass[{i}][{j}] = −{name} (M_A = −[Xudot …]) "
                 "or an added_mass_file, and remove it from [damping]"
             )
-        key = (parsed.force, parsed.fourier, tuple(sorted(str(f) for f in parsed.factors)))
+        factors = tuple(sorted(str(f) for f in parsed.factors))
+        key = (parsed.force, parsed.fourier, parsed.fourier_angle, factors)  # CX_c0 ≠ CXa_c0
         if key in seen:
             raise ValueError(
                 f"damping.{name} and damping.{seen[key]} are the same coefficient written two "
