@@ -98,6 +98,15 @@ def test_member_aware_refinement_keeps_the_thin_member(tmp_path, thin_stl, openf
     frame = audit["kinds"]["frame"]
     assert frame["area_ratio"] > 0.9 and min(frame["frontal_ratio"].values()) > 0.9
     assert audit["thinnest_member_cells"] >= 2.0
+    # the load of each part, from its own forces object: they sum to the run's forces, and
+    # the 0.3 m cube face-on takes more drag than the 20 mm bar beside it (frontal 0.09 m²
+    # against 0.009 m²)
+    parts = result.forces_by_part
+    assert set(parts) == {"cuboid", "frame"}
+    for i, name in enumerate(("X", "Y", "Z", "K", "M", "N")):
+        total = sum(p[name] for p in parts.values())
+        assert total == pytest.approx(result.statistics.mean[i], rel=1e-6, abs=1e-9)
+    assert parts["cuboid"]["X"] < parts["frame"]["X"] < 0.0
 
 
 def test_grid_study_levels_keep_the_member_regions_snappy_levels():

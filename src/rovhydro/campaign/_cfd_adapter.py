@@ -131,6 +131,8 @@ def run_task(task: RunTask) -> dict:
         "log_tail": result.log_tail,
         "mesh_audit": result.mesh_audit,
         "warm_start_from": result.warm_start_from,
+        # the load of each kind of part, about the same point (sums to "forces")
+        "forces_by_part": result.forces_by_part,
         # a plane's shared mesh: its key in DIR/meshes and whether this run copied it
         "mesh_store_key": result.mesh.get("store_key"),
         "mesh_reused": result.mesh.get("reused"),

@@ -518,7 +518,15 @@ def write_body_case(
     time_step = time_step_s or 0.005 * plan.flow_length_m / spec.speed  # seed 001 §3.2
     write_foam(
         case / "system" / "controlDict",
-        control_dict(spec, "(body)", plan.flow_length_m, plan.frontal_area_m2, time_step),
+        control_dict(
+            spec,
+            "(body)",
+            plan.flow_length_m,
+            plan.frontal_area_m2,
+            time_step,
+            # the load of each kind of part (snappyHexMesh names the patch body_<solid>)
+            tuple(f"body_{kind}" for kind in solids) if len(solids) > 1 else (),
+        ),
     )
     write_decompose(case, spec.n_procs)
     record = {

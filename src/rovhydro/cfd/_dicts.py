@@ -17,6 +17,7 @@ from ._foamdict import quoted, uniform, write_foam
 from ._spec import RunSpec, WallTreatment
 
 FORCES_NAME = "forces"
+BREAKDOWN_PREFIX = "forces_"  # one ``forces`` object a wall patch: the load of each part
 
 
 def _turbulence_fields(spec: RunSpec) -> dict[str, float]:
@@ -167,11 +168,14 @@ def control_dict(
     reference_length_m: float,
     reference_area_m2: float,
     time_step_s: float,
+    breakdown_patches: tuple[str, ...] = (),
 ) -> dict:
     """``system/controlDict`` entries with forces, forceCoeffs, solverInfo, yPlus, runTimeControl.
 
     Fields are written only at the end (``writeInterval`` = ``endTime``). ``forces`` are about
-    the reference point in the body frame, in newtons (``rho rhoInf``).
+    the reference point in the body frame, in newtons (``rho rhoInf``). Each patch of
+    ``breakdown_patches`` gets its own ``forces_<patch>`` object about the same point: the load
+    of each part of the body, which sum to ``forces``.
     """
     steady = spec.solver == "simpleFoam"
     end = spec.stopping.max_iterations * (1.0 if steady else time_step_s)
@@ -206,6 +210,18 @@ def control_dict(
                 "CofR": spec.reference_point_m,
             }
             | common,
+            **{
+                BREAKDOWN_PREFIX + patch: {
+                    "type": "forces",
+                    "libs": (quoted("libforces.so"),),
+                    "patches": f"({patch})",
+                    "rho": "rhoInf",
+                    "rhoInf": spec.fluid.rho,
+                    "CofR": spec.reference_point_m,
+                }
+                | common
+                for patch in breakdown_patches
+            },
             "forceCoeffs": {
                 "type": "forceCoeffs",
                 "libs": (quoted("libforces.so"),),

@@ -152,6 +152,26 @@ def window_statistics(history: ForceHistory, window: int) -> ForceStatistics:
     )
 
 
+def read_force_breakdown(
+    case_dir: str | Path, window: int, factor: float = 1.0, prefix: str = "forces_"
+) -> dict[str, dict[str, float]]:
+    """The mean load of each part over the final ``window`` iterations, from the
+    ``forces_body_<part>`` objects (:func:`rovhydro.cfd._dicts.control_dict`), keyed by part:
+    ``{part: {"X": …, …, "N": …}}`` [N, N·m], each a share of the run's ``forces``.
+    Empty when the case has no breakdown (one solid)."""
+    root = Path(case_dir) / "postProcessing"
+    out: dict[str, dict[str, float]] = {}
+    for folder in sorted(root.glob(prefix + "*")):
+        try:
+            history = read_forces(case_dir, folder.name).scaled(factor)
+        except (FileNotFoundError, ValueError):
+            continue
+        part = folder.name[len(prefix) :].removeprefix("body_")
+        mean = window_statistics(history, window).mean
+        out[part] = {name: float(mean[i]) for i, name in enumerate(FORCE_NAMES)}
+    return out
+
+
 def force_scales(mean: np.ndarray, reference_length_m: float) -> np.ndarray:
     """Scales of the six components: the run's largest load as a force — the largest |mean
     force|, or the largest |mean moment| / L if larger — for X Y Z, times L for K M N.

@@ -41,6 +41,7 @@ from ._forces import (
     ForceStatistics,
     is_converged,
     is_diverging,
+    read_force_breakdown,
     read_forces,
     window_statistics,
 )
@@ -70,6 +71,7 @@ class RunResult:
     history: ForceHistory | None = field(default=None, repr=False)
     mesh_audit: dict | None = None
     warm_start_from: str | None = None  # the case whose solution started this run
+    forces_by_part: dict[str, dict[str, float]] = field(default_factory=dict)
 
     @property
     def cells(self) -> int | None:
@@ -88,6 +90,7 @@ class RunResult:
             "log_tail": self.log_tail,
             "mesh_audit": self.mesh_audit,
             "warm_start_from": self.warm_start_from,
+            "forces_by_part": self.forces_by_part,
         }
 
 
@@ -453,6 +456,7 @@ def run_case(
         if is_diverging(history):
             raise _Failure(RunStatus.DIVERGED, f"{solver}: forces diverged", log)
         result.statistics = window_statistics(history, rule.window)
+        result.forces_by_part = read_force_breakdown(case, result.statistics.window, scale)
         if result.iterations:
             result.timings_s["per_iteration"] = result.timings_s["solve"] / result.iterations
         result.y_plus = read_y_plus(case, _wall_faces(result.mesh, record))
