@@ -227,11 +227,13 @@ def _print_runs(name: str, wall: float, rows) -> None:
         )
 
 
-def compare(out: Path, overrides: dict | None = None, executors: bool = True) -> None:
+def compare(
+    out: Path, overrides: dict | None = None, executors: bool = True, drift: bool = True
+) -> None:
     """The old path against the new on pairs of quick runs (see the module docstring).
 
     ``overrides``: Fidelity settings changed for a smoke run (e.g. a coarser mesh level);
-    ``executors=False`` skips the 2-rank comparison.
+    ``executors=False`` skips the 2-rank comparison, ``drift=False`` the shared-mesh one.
     """
     import shutil
 
@@ -250,7 +252,7 @@ def compare(out: Path, overrides: dict | None = None, executors: bool = True) ->
     stl = work / "vehicle.stl"
     runs = campaign_runs(fid)
     straight = [r for r in runs if r.kind == "straight" and r.label in ("+x 1 m/s", "+y 1 m/s")]
-    drift = [r for r in runs if r.kind == "oblique-h" and r.nu[1] > 0]  # the computed side
+    drifts = [r for r in runs if r.kind == "oblique-h" and r.nu[1] > 0]  # the computed side
     # 1. executor: the same pair, one at a time on 2 ranks against two at a time on 1 rank
     walls = {}
     for jobs, ranks in ((1, 2), (2, 1)) if executors else ():
@@ -267,13 +269,15 @@ def compare(out: Path, overrides: dict | None = None, executors: bool = True) ->
             f"executor ratio (1×2)/(2×1) = {walls[1, 2] / walls[2, 1]:.2f} "
             "(> 1: two single-rank runs at a time are faster)"
         )
+    if not drift:
+        return
     # 2. shared mesh + warm start against own meshes, cold: the computed drift angles of the
     # quick (their mirrors are free either way), two at a time on 1 rank each
     template = cfd_template(vehicle, fid, 1)
     paths = {}
     for name, share in (("own meshes, cold", False), ("shared, warm", True)):
         folder = work / ("shared-mesh" if share else "own-meshes")
-        paths[name] = _pair_campaign(folder, drift, template, stl, LocalExecutor(2, 1), share)
+        paths[name] = _pair_campaign(folder, drifts, template, stl, LocalExecutor(2, 1), share)
         _print_runs(name, *paths[name])
     old, new = paths["own meshes, cold"][0], paths["shared, warm"][0]
     print(f"shared-mesh ratio old/new = {old / new:.2f} (> 1: the shared mesh is faster)")
@@ -287,6 +291,9 @@ def main() -> None:
     parser.add_argument("--level", type=int, help="smoke run: this mesh level in --compare")
     parser.add_argument("--max-iterations", type=int, help="smoke run: iteration limit")
     parser.add_argument("--no-ranks", action="store_true", help="--compare without 2 ranks")
+    parser.add_argument(
+        "--ranks-only", action="store_true", help="--compare: only the 1×2 against 2×1 pair"
+    )
     args = parser.parse_args()
     if args.run:
         run_quick(args.folder)
@@ -294,7 +301,7 @@ def main() -> None:
         summarise(args.folder)
     if args.compare:
         smoke = {"mesh_level": args.level, "max_iterations": args.max_iterations}
-        compare(args.folder, smoke, executors=not args.no_ranks)
+        compare(args.folder, smoke, executors=not args.no_ranks, drift=not args.ranks_only)
 
 
 if __name__ == "__main__":

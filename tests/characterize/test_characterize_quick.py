@@ -4,6 +4,7 @@ recomputes model, maneuvers and report (asserted from the stage records)."""
 
 from __future__ import annotations
 
+import json
 import re
 from pathlib import Path
 
@@ -74,7 +75,15 @@ def test_reduced_quick_end_to_end_and_a_mass_change_reuses_the_cfd(tmp_path):
     assert coefficients["Yv|v|"].assumed  # no sway run: from the build-up
     record = StageRecord.read(record_path(out, "forces"))
     assert record.versions["openfoam"].startswith("OpenFOAM")
-    assert "OpenFOAM" in (out / "report.html").read_text(encoding="utf-8")
+    report = (out / "report.html").read_text(encoding="utf-8")
+    assert "OpenFOAM" in report
+    # the load of each kind of part of the +x run: the example's kinds, summing to its X
+    parts = json.loads((out / "forces_by_part.json").read_text(encoding="utf-8"))
+    (label,) = parts
+    assert {"frame", "buoyancy"} <= set(parts[label])
+    x = sum(p["X"] for p in parts[label].values())
+    assert x == pytest.approx(forces.forces[0, 0], rel=1e-6)
+    assert 'id="loads-by-part"' in report
 
     _vehicle(tmp_path, mass_kg=520.0)
     second = characterize(

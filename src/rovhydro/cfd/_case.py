@@ -157,7 +157,7 @@ def plan_mesh(
     return MeshPlan(
         lower=vector3(lower),
         upper=vector3(upper),
-        cells=tuple(cells),
+        cells=(int(cells[0]), int(cells[1]), int(cells[2])),
         background_cell_m=h,
         body_lower=tuple(lo),
         body_upper=tuple(hi),

@@ -148,6 +148,14 @@ def write_cfd_forces(
     final = run_campaign(plan, executor, on_progress=on_progress)
     with ResultStore(out_dir / CAMPAIGN_DIR / STORE_NAME, create=False) as store:
         every = store.records([p.id for p in plan.runs])
+        # the load of each kind of part in the straight runs at the fidelity's level
+        by_part = {
+            r.label: parts
+            for r in every
+            if r.kind == "straight" and r.mesh_level == fid.mesh_level and r.mirror_of is None
+            if (parts := (store.result_of(r.id) or {}).get("forces_by_part"))
+        }
+    write_json(out_dir / FORCES_BY_PART_JSON, by_part)
     # the identification rows: the fidelity's level; the other levels feed the grid studies
     records = [r for r in every if r.mesh_level == fid.mesh_level]
     numerics = cfd_numerics(every, fid, out_dir / CAMPAIGN_DIR)
@@ -175,10 +183,14 @@ def write_cfd_forces(
         "statuses": {r.label: r.status.value for r in records},
         "source": "cfd",
     }
-    return StageOutput([*outputs, NUMERICS_JSON], summary, {"openfoam": openfoam_version()})
+    return StageOutput(
+        [*outputs, NUMERICS_JSON, FORCES_BY_PART_JSON], summary, {"openfoam": openfoam_version()}
+    )
 
 
 NUMERICS_JSON = "numerics.json"
+# {run label: {part kind: {"X": …, "N": …}}} [N, N·m]: each kind's share of a straight run's load
+FORCES_BY_PART_JSON = "forces_by_part.json"
 _COMPONENT = {"x": 0, "y": 1, "z": 2}
 
 

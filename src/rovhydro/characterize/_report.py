@@ -24,7 +24,7 @@ from ._drag_reynolds import (
     reference_note,
     write_drag_reynolds,
 )
-from ._forces import FORCES_CSV
+from ._forces import FORCES_BY_PART_JSON, FORCES_CSV
 from ._identification import FITS_JSON
 from ._model import MANEUVERS_DIR, MODEL_JSON, SCENARIOS
 from ._stability import STABILITY_JSON, STABILITY_PNG, maneuver_flags, stability_warning
@@ -381,6 +381,23 @@ def _audit_rows(out_dir: Path) -> list[dict]:
     return rows
 
 
+def _part_rows(out_dir: Path) -> tuple[list[dict], list[str]]:
+    """Per straight CFD run: its force along the run's axis and each kind's share of it."""
+    path = out_dir / FORCES_BY_PART_JSON
+    if not path.is_file():
+        return [], []
+    rows: list[dict] = []
+    kinds: set[str] = set()
+    for label, parts in json.loads(path.read_text(encoding="utf-8")).items():
+        totals = {f: sum(p[f] for p in parts.values()) for f in "XYZ"}
+        axis = max(totals, key=lambda f: abs(totals[f]))
+        total = totals[axis]
+        shares = {k: p[axis] / total for k, p in parts.items()} if total else {}
+        kinds.update(shares)
+        rows.append({"label": label, "axis": axis, "total": total, "shares": shares})
+    return rows, sorted(kinds)
+
+
 def _uncertainty_rows(out_dir: Path, experiment: ForceTable | None) -> tuple[list[dict], str]:
     """Per direction: k = F/(x|x|), its ci95_total and parts, and whether the tank's k is in."""
     from rovhydro.identify import directional_from_table
@@ -533,6 +550,7 @@ def build_report_data(
     _drag_reynolds_section(data, out_dir, vehicle, props, png_figure)
     _stability_section(data, out_dir, png_figure)
     data.mesh_audits = _audit_rows(out_dir)
+    data.loads_by_part, data.part_kinds = _part_rows(out_dir)
     data.uncertainty, data.uncertainty_note = _uncertainty_rows(out_dir, experiment)
     _sensitivity_section(data, out_dir, model_file, png_figure)
     for name in SCENARIOS:

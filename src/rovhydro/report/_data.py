@@ -87,6 +87,10 @@ class ReportData:
     mesh_audits: list[dict[str, Any]] = field(default_factory=list)
     uncertainty: list[dict[str, Any]] = field(default_factory=list)
     uncertainty_note: str = ""
+    # the load of each kind of part in the straight CFD runs (rows: label, axis, total [N],
+    # shares {kind: fraction of the total along the run's axis}); part_kinds: the columns
+    loads_by_part: list[dict[str, Any]] = field(default_factory=list)
+    part_kinds: list[str] = field(default_factory=list)
     # issue 14: Sobol indices of the maneuver metrics over the coefficients' distributions
     # (rows: scenario, metric, coefficient, S1, ST), one figure per scenario
     sensitivity: list[dict[str, Any]] = field(default_factory=list)
