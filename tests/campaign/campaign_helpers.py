@@ -73,6 +73,11 @@ def fake_result(nu, status: str = "converged") -> dict:
         "case_dir": "",
         "log_path": None,
         "log_tail": "",
+        # two parts carrying 60 % and 40 % of every load
+        "forces_by_part": {
+            part: dict(zip("XYZKMN", (share * f for f in forces), strict=True))
+            for part, share in (("hull", 0.6), ("frame", 0.4))
+        },
     }
 
 

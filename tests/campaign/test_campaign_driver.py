@@ -88,6 +88,12 @@ def test_mirror_runs_are_filled_from_their_source(tmp_path, cube_stl):
     assert mirror.nu[1] == -source.nu[1]
     assert mirror.forces[1] == -source.forces[1] and mirror.forces[0] == source.forces[0]
     assert mirror.status is source.status
+    # each part's load is mirrored with the whole: Y, K, N negated, X, Z, M kept
+    with ResultStore(plan.store_path) as store:
+        parts, mirrored = (store.result_of(r.id)["forces_by_part"] for r in (source, mirror))
+    assert parts["hull"]["Y"] != 0.0
+    assert mirrored["hull"]["Y"] == -parts["hull"]["Y"]
+    assert mirrored["frame"]["X"] == parts["frame"]["X"]
     # off the symmetry plane (CG at y = 0.05 m) both runs are computed
     off = plan_campaign(
         tmp_path / "off",

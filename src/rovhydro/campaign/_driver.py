@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from rovhydro.cfd import RunSpec, RunStatus
+from rovhydro.spec import FORCES
 
 from ._cfd_adapter import RunTask
 from ._executors import LocalExecutor, RunOne
@@ -258,6 +259,11 @@ def _mirrored_result(result: dict, source_id: str) -> dict:
     out = dict(result)
     if result.get("forces") is not None:
         out["forces"] = mirror_forces(result["forces"]).tolist()
+    if result.get("forces_by_part"):
+        out["forces_by_part"] = {
+            part: dict(zip(FORCES, mirror_forces([loads[f] for f in FORCES]).tolist(), strict=True))
+            for part, loads in result["forces_by_part"].items()
+        }
     out["message"] = f"mirror image of run {source_id} (X Z M kept, Y K N negated)"
     return out
 
