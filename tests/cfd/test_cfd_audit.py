@@ -106,6 +106,8 @@ def test_member_aware_refinement_keeps_the_thin_member(tmp_path, thin_stl, openf
     for i, name in enumerate(("X", "Y", "Z", "K", "M", "N")):
         total = sum(p[name] for p in parts.values())
         assert total == pytest.approx(result.statistics.mean[i], rel=1e-6, abs=1e-9)
+        pressure = sum(p[f"{name}_pressure"] for p in parts.values())
+        assert pressure == pytest.approx(result.statistics.pressure_mean[i], rel=1e-6, abs=1e-9)
     assert parts["cuboid"]["X"] < parts["frame"]["X"] < 0.0
 
 

@@ -261,7 +261,16 @@ def _mirrored_result(result: dict, source_id: str) -> dict:
         out["forces"] = mirror_forces(result["forces"]).tolist()
     if result.get("forces_by_part"):
         out["forces_by_part"] = {
-            part: dict(zip(FORCES, mirror_forces([loads[f] for f in FORCES]).tolist(), strict=True))
+            part: {
+                f"{f}{suffix}": value
+                for suffix in ("", "_pressure")
+                if all(f"{f}{suffix}" in loads for f in FORCES)
+                for f, value in zip(
+                    FORCES,
+                    mirror_forces([loads[f"{f}{suffix}"] for f in FORCES]).tolist(),
+                    strict=True,
+                )
+            }
             for part, loads in result["forces_by_part"].items()
         }
     out["message"] = f"mirror image of run {source_id} (X Z M kept, Y K N negated)"

@@ -157,8 +157,8 @@ def read_force_breakdown(
 ) -> dict[str, dict[str, float]]:
     """The mean load of each part over the final ``window`` iterations, from the
     ``forces_body_<part>`` objects (:func:`rovhydro.cfd._dicts.control_dict`), keyed by part:
-    ``{part: {"X": …, …, "N": …}}`` [N, N·m], each a share of the run's ``forces``.
-    Empty when the case has no breakdown (one solid)."""
+    ``{part: {"X": …, …, "N": …, "X_pressure": …, …}}`` [N, N·m], each a share of the run's
+    ``forces`` (totals, and their pressure parts). Empty when the case has no breakdown."""
     root = Path(case_dir) / "postProcessing"
     out: dict[str, dict[str, float]] = {}
     for folder in sorted(root.glob(prefix + "*")):
@@ -167,8 +167,10 @@ def read_force_breakdown(
         except (FileNotFoundError, ValueError):
             continue
         part = folder.name[len(prefix) :].removeprefix("body_")
-        mean = window_statistics(history, window).mean
-        out[part] = {name: float(mean[i]) for i, name in enumerate(FORCE_NAMES)}
+        stats = window_statistics(history, window)
+        out[part] = {name: float(stats.mean[i]) for i, name in enumerate(FORCE_NAMES)} | {
+            f"{name}_pressure": float(stats.pressure_mean[i]) for i, name in enumerate(FORCE_NAMES)
+        }
     return out
 
 
