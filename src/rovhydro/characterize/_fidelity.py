@@ -40,6 +40,9 @@ class Fidelity:
     fourier_order : order of seed 000's drift model fitted to the oblique runs.
     aoa_fourier_order : order of its vertical-plane counterpart C(α) (full series: 2k + 1
         unknowns over the distinct α of the oblique-v and the ±x, ±z runs).
+    bluff_correction : correct each part's pressure load of the CFD runs for the steady
+        method's measured bluff-body bias (``rovhydro.identify.KIND_BLUFF_CASE``; calibrated,
+        docs/vv-and-empirical.md); False: the loads as computed.
     """
 
     name: str
@@ -63,6 +66,7 @@ class Fidelity:
     window: int = 50
     fourier_order: int = 3
     aoa_fourier_order: int = 2
+    bluff_correction: bool = True
 
     def with_overrides(self, **changes) -> Fidelity:
         """The same level with some settings changed (None keeps a setting)."""

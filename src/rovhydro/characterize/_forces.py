@@ -148,13 +148,14 @@ def write_cfd_forces(
     final = run_campaign(plan, executor, on_progress=on_progress)
     with ResultStore(out_dir / CAMPAIGN_DIR / STORE_NAME, create=False) as store:
         every = store.records([p.id for p in plan.runs])
-        # the load of each kind of part in the straight runs at the fidelity's level
-        by_part = {
-            r.label: parts
+        # the load of each kind of part of the computed runs at the fidelity's level
+        parts_of = {
+            r.id: parts
             for r in every
-            if r.kind == "straight" and r.mesh_level == fid.mesh_level and r.mirror_of is None
+            if r.mesh_level == fid.mesh_level and r.mirror_of is None and r.has_forces
             if (parts := (store.result_of(r.id) or {}).get("forces_by_part"))
         }
+    by_part = {r.label: parts_of[r.id] for r in every if r.kind == "straight" and r.id in parts_of}
     write_json(out_dir / FORCES_BY_PART_JSON, by_part)
     # the identification rows: the fidelity's level; the other levels feed the grid studies
     records = [r for r in every if r.mesh_level == fid.mesh_level]
@@ -166,6 +167,8 @@ def write_cfd_forces(
         "(DIR/campaign); forces about the body origin, body frame; the "
         "ideal-fluid load −C_A(ν)ν is included",
     )
+    if fid.bluff_correction:
+        table = _bluff_corrected(table, records, parts_of)
     outputs = _write_forces(table, out_dir)
     lost = [r.label for r in every if r.status.value == "mesh-lost-geometry"]
     summary = {
@@ -186,6 +189,31 @@ def write_cfd_forces(
     return StageOutput(
         [*outputs, NUMERICS_JSON, FORCES_BY_PART_JSON], summary, {"openfoam": openfoam_version()}
     )
+
+
+def _bluff_corrected(table, records, parts_of: dict[str, dict]) -> ForceTable:
+    """The campaign's table with each computed run's load corrected part by part
+    (``rovhydro.identify.corrected_load``) and each mirror row the mirror of its source's."""
+    from rovhydro.campaign import mirror_forces
+    from rovhydro.identify import bluff_factors, correct_force_table, corrected_load
+
+    factors = bluff_factors()
+    corrected: dict[str, np.ndarray] = {}
+    left: set[str] = set()
+    for run_id, parts in parts_of.items():
+        corrected[run_id], kinds = corrected_load(parts, factors)
+        left.update(kinds)
+    for r in records:
+        if r.mirror_of in corrected:
+            corrected[r.id] = mirror_forces(corrected[r.mirror_of].tolist())
+    note = (
+        "bluff-body bias of the steady method corrected by part (pressure load ÷ (1 + E/D) "
+        "of the kind's bluff case: "
+        + ", ".join(f"{k} ×{f:.3f}" for k, f in factors.items())
+        + (f"; left as computed: {', '.join(sorted(left))}" if left else "")
+        + f"; {len(corrected)} runs; loads as computed in the *_uncorrected columns)"
+    )
+    return correct_force_table(table, corrected, note)
 
 
 NUMERICS_JSON = "numerics.json"

@@ -52,15 +52,23 @@ def identify_coefficients(
 
 
 def numerical_uncertainty(
-    coefficients: CoefficientSet, fits: list[FitResult], table: ForceTable, numerics_json: Path
+    coefficients: CoefficientSet,
+    fits: list[FitResult],
+    table: ForceTable,
+    numerics_json: Path,
+    written: ForceTable | None = None,
 ) -> tuple[CoefficientSet, dict]:
     """``rovhydro.identify.total_uncertainty`` with the grid studies and the second-speed
     check of ``numerics.json`` and the steady method's model-form error measured on the bluff
     validation set (``MODEL_FORM_ERRORS["steady"]``: the campaign's runs are steady SST k-ω)
-    → (coefficients with ci95_total, per-direction record)."""
+    → (coefficients with ci95_total, per-direction record). ``written``: the table as
+    ``forces.csv`` holds it; its loads corrected for the bluff-body bias carry their own
+    model-form half-width (``rovhydro.identify.correction_half_widths``) in place of it."""
     from rovhydro.identify import MODEL_FORM_ERRORS, GridEstimate, total_uncertainty
 
     data = json.loads(numerics_json.read_text(encoding="utf-8"))
+    from rovhydro.identify import CORRECTION_UNCERTAINTY, correction_half_widths
+
     grid = {
         d: GridEstimate(
             d,
@@ -73,13 +81,25 @@ def numerical_uncertainty(
     }
     rescaling = None if data.get("rescaling") is None else float(data["rescaling"]["residual"])
     model = MODEL_FORM_ERRORS["steady"]
-    out, directional = total_uncertainty(coefficients, fits, table, grid, rescaling, model)
+    half = correction_half_widths(written) if written is not None else {}
+    out, directional = total_uncertainty(
+        coefficients, fits, table, grid, rescaling, model, model_half_widths=half
+    )
     for d, entry in directional.items():
         entry["grid_study"] = data.get("grid", {}).get(d)
     return out, {
         "directions": directional,
         "rescaling": data.get("rescaling"),
-        "model_form": model.as_dict(),
+        "model_form": model.as_dict()
+        | (
+            {
+                "corrected": "bluff-body bias corrected by part: the model-form half-width "
+                "of a corrected load is CORRECTION_UNCERTAINTY × the correction",
+                "correction_uncertainty": CORRECTION_UNCERTAINTY,
+            }
+            if half
+            else {}
+        ),
     }
 
 
@@ -96,8 +116,9 @@ def write_coefficients(
     with CFD forces (``numerics.json`` beside ``forces.csv``) every CFD-derived coefficient
     gets ``ci95_total`` and ``uncertainty`` (``rovhydro.identify.total_uncertainty``) and
     ``uncertainty.json`` is written."""
+    as_written = read_force_table(forces_csv)
     result = identify_vehicle(
-        read_force_table(forces_csv),
+        as_written,
         vehicle,
         added_mass,
         fourier_order=fourier_order,
@@ -109,7 +130,7 @@ def write_coefficients(
     numerics = forces_csv.parent / NUMERICS_JSON
     if numerics.is_file():  # CFD forces: ci95_total with the numerics (the one call)
         coefficients, directional = numerical_uncertainty(
-            coefficients, list(result.fits), result.table, numerics
+            coefficients, list(result.fits), result.table, numerics, as_written
         )
         write_json(out_dir / UNCERTAINTY_JSON, directional)
         extra.append(UNCERTAINTY_JSON)

@@ -11,7 +11,13 @@ import numpy as np
 
 from rovhydro._jsonio import write_json
 from rovhydro.addedmass import describe_symmetry
-from rovhydro.identify import ForceTable, horizontal_translation_mask, read_force_table
+from rovhydro.identify import (
+    CALIBRATION_POINT,
+    UNCORRECTED_SUFFIX,
+    ForceTable,
+    horizontal_translation_mask,
+    read_force_table,
+)
 from rovhydro.model import ModelFile
 from rovhydro.spec import FORCES, CoefficientSet
 
@@ -443,6 +449,16 @@ def _uncertainty_rows(out_dir: Path, experiment: ForceTable | None) -> tuple[lis
             if data.get("model_form")
             else "(none), "
         )
+        + (
+            "for the runs whose loads were corrected for the bluff-body bias part by part: "
+            f"{data['model_form']['correction_uncertainty']:g} × the correction (the CFD "
+            "forces below are corrected; forces.csv keeps the loads as computed in its "
+            "*_uncorrected columns; the correction is calibrated — its kinds' mapping was "
+            "chosen on forward at 1.0 m/s, the one calibration point, and the other towing-tank "
+            "points are the hold-out: docs/vv-and-empirical.md), "
+            if data.get("model_form", {}).get("correction_uncertainty") is not None
+            else ""
+        )
         + "rescaling = the second-speed misfit of F = k·U²"
         + (
             f" ({resc['direction']} at {resc['speeds_m_s'][1]:g} m/s: {100 * resc['residual']:.1f} %)"
@@ -540,6 +556,21 @@ def build_report_data(
                 f"error = (value − experiment)/|experiment|; mean |error| of rovhydro "
                 f"{mean:.1f} %. rovhydro's value is its identified model at that speed."
             )
+            if any(name.endswith(UNCORRECTED_SUFFIX) for name in ours.extra):
+                held = [
+                    abs(c.ours_error_pct)
+                    for c in comparison
+                    if not (
+                        c.direction == CALIBRATION_POINT[0] and c.speed_m_s == CALIBRATION_POINT[1]
+                    )
+                ]
+                data.comparison_note += (
+                    " The CFD loads are corrected part by part for the steady method's "
+                    "bluff-body bias, a calibration: its mapping of kinds to bluff cases was "
+                    f"chosen on {CALIBRATION_POINT[0]} at {CALIBRATION_POINT[1]:g} m/s; over the "
+                    f"{len(held)} other points (the hold-out) the mean |error| is "
+                    f"{np.mean(held):.1f} %."
+                )
     drift = _drift_series(out_dir, model, ours, vehicle.length_m, vehicle.fluid_properties.rho)
     if drift:
         data.drift_figure = drift_figure(

@@ -21,6 +21,16 @@ from rovhydro.spec import (  # the ForceTable's home is rovhydro.spec; re-export
     write_force_table,
 )
 
+from ._bluff_correction import (
+    CALIBRATION_POINT,
+    CORRECTION_UNCERTAINTY,
+    KIND_BLUFF_CASE,
+    UNCORRECTED_SUFFIX,
+    bluff_factors,
+    correct_force_table,
+    corrected_load,
+    correction_half_widths,
+)
 from ._coupling import (
     CROSS_FLOW_MOMENTS,
     ROTATION_TERMS,
@@ -82,6 +92,14 @@ from ._uncertainty import (
 
 __all__ = [
     "MODEL_FORM_ERRORS",
+    "CALIBRATION_POINT",
+    "CORRECTION_UNCERTAINTY",
+    "KIND_BLUFF_CASE",
+    "UNCORRECTED_SUFFIX",
+    "bluff_factors",
+    "correct_force_table",
+    "corrected_load",
+    "correction_half_widths",
     "GridEstimate",
     "ModelFormError",
     "directional_from_table",

@@ -148,6 +148,7 @@ class _Rows:
     single_speed: dict[str, bool]
     grid_rel: dict[str, float | None]
     grid_missing: dict[str, str]
+    model_abs: np.ndarray | None = None  # (n,) model-form 95 % half-widths [N], if per row
 
 
 def _parts(
@@ -167,7 +168,9 @@ def _parts(
             u_grid2 += float(np.sum(sens[mask] * rows.grid_rel[d] * scale)) ** 2
         if rescaling is not None and rows.single_speed[d]:
             u_resc2 += float(np.sum(sens[mask] * rescaling * scale)) ** 2
-        if model is not None:
+        if rows.model_abs is not None:  # a corrected load's own model-form half-width
+            u_model2 += float(np.sum(sens[mask] * rows.model_abs[mask])) ** 2
+        elif model is not None:
             u_model2 += float(np.sum(sens[mask] * model.relative * scale)) ** 2
     parts: dict = {
         "regression": u_reg,
@@ -175,7 +178,7 @@ def _parts(
         "iterative": u_iter,
         "rescaling": math.sqrt(u_resc2),
     }
-    if model is not None:
+    if model is not None or rows.model_abs is not None:
         parts["model"] = math.sqrt(u_model2)
     if rows.grid_missing:
         parts["grid_convergence"] = ", ".join(
@@ -193,13 +196,16 @@ def total_uncertainty(
     grid: Mapping[str, GridEstimate],
     rescaling: float | None,
     model: ModelFormError | None = None,
+    model_half_widths: Mapping[str, Mapping[str, float]] | None = None,
 ) -> tuple[CoefficientSet, dict[str, dict]]:
     """``coefficients`` with ``ci95_total`` and ``uncertainty`` on every coefficient of an axis
     fit to CFD rows, and per run direction the directional coefficient k = F/(x|x|) with its
     own ``ci95_total`` (``+x``: Xu|u| + Xuu, ``-x``: Xu|u| − Xuu; from the same rows, so the
     parts are propagated, not the two intervals added). Other coefficients are unchanged.
     ``model``: the CFD method's model-form error (:data:`MODEL_FORM_ERRORS`), a further part
-    ``uncertainty["model"]``; None: numerics only."""
+    ``uncertainty["model"]``; None: numerics only. ``model_half_widths``: component →
+    run id → model-form 95 % half-width [N, N·m] of a corrected load
+    (``rovhydro.identify.correction_half_widths``), used in place of ``model`` for those runs."""
     out = CoefficientSet.of(coefficients)
     directional: dict[str, dict] = {}
     sources = np.atleast_1d(table.source)
@@ -219,6 +225,7 @@ def total_uncertainty(
         }
         std = np.asarray(table.forces_std[index, comp], dtype=float)
         grid_rel = {d: (grid[d].relative if d in grid else None) for d in set(dirs)}
+        half = (model_half_widths or {}).get(fit.component)
         rows = _Rows(
             forces=np.asarray(fit.observed, dtype=float),
             dirs=dirs,
@@ -230,6 +237,14 @@ def total_uncertainty(
                 for d in set(dirs)
                 if grid_rel[d] is None
             },
+            model_abs=None
+            if not half
+            else np.array(
+                [
+                    half[r] if r in half else (model.relative * abs(f) if model else 0.0)
+                    for r, f in zip(fit.run_id, fit.observed, strict=True)
+                ]
+            ),
         )
         pinv = np.linalg.pinv(np.asarray(fit.design, dtype=float))  # θ = A⁺F
         names = [c.name for c in fit.coefficients]
