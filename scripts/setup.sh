@@ -18,6 +18,6 @@ if [ "${#missing[@]}" -gt 0 ]; then
     $SUDO apt-get update -qq
     DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}" >/dev/null
 fi
-python3 -m pip install -q --disable-pip-version-check -e ".[test]"
+python3 -m pip install -q --disable-pip-version-check -c constraints.txt -e ".[test]"
 # the CAD kernel and the decimator load (fails here, not in the first import-cad)
 python3 -c "import gmsh, pymeshlab" || { echo "gmsh/pymeshlab do not import"; exit 1; }
