@@ -85,7 +85,7 @@ def test_reduced_quick_end_to_end_and_a_mass_change_reuses_the_cfd(tmp_path):
     assert x == pytest.approx(forces.extra_float("X_uncorrected")[0], rel=1e-6)
     # the bluff-body correction adds drag (every factor > 1), less than the largest factor
     assert 1.0 < forces.forces[0, 0] / x < 1.0 / (1.0 - 0.5642)
-    assert 'id="loads-by-part"' in report
+    assert 'id="loads-by-part"' in report and "after the bluff correction" in report
 
     _vehicle(tmp_path, mass_kg=520.0)
     second = characterize(

@@ -387,8 +387,11 @@ def _audit_rows(out_dir: Path) -> list[dict]:
     return rows
 
 
-def _part_rows(out_dir: Path) -> tuple[list[dict], list[str]]:
-    """Per straight CFD run: its force along the run's axis and each kind's share of it."""
+def _part_rows(out_dir: Path, corrected: bool) -> tuple[list[dict], list[str]]:
+    """Per straight CFD run: its force along the run's axis, each kind's share of it and,
+    when ``corrected``, the force after the bluff-body correction by part."""
+    from rovhydro.identify import corrected_load
+
     path = out_dir / FORCES_BY_PART_JSON
     if not path.is_file():
         return [], []
@@ -400,7 +403,10 @@ def _part_rows(out_dir: Path) -> tuple[list[dict], list[str]]:
         total = totals[axis]
         shares = {k: p[axis] / total for k, p in parts.items()} if total else {}
         kinds.update(shares)
-        rows.append({"label": label, "axis": axis, "total": total, "shares": shares})
+        after = float(corrected_load(parts)[0]["XYZ".index(axis)]) if corrected else None
+        rows.append(
+            {"label": label, "axis": axis, "total": total, "corrected": after, "shares": shares}
+        )
     return rows, sorted(kinds)
 
 
@@ -581,7 +587,9 @@ def build_report_data(
     _drag_reynolds_section(data, out_dir, vehicle, props, png_figure)
     _stability_section(data, out_dir, png_figure)
     data.mesh_audits = _audit_rows(out_dir)
-    data.loads_by_part, data.part_kinds = _part_rows(out_dir)
+    data.loads_by_part, data.part_kinds = _part_rows(
+        out_dir, any(name.endswith(UNCORRECTED_SUFFIX) for name in ours.extra)
+    )
     data.uncertainty, data.uncertainty_note = _uncertainty_rows(out_dir, experiment)
     _sensitivity_section(data, out_dir, model_file, png_figure)
     for name in SCENARIOS:
