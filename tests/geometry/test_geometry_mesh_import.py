@@ -142,6 +142,15 @@ def test_mesh_and_primitives_in_one_union_and_cases(tmp_path):
     overlap = 0.2 * 0.2 * 0.05
     shared = 1.0 * 0.4 * 0.4
     assert surface.mesh.volume == pytest.approx(0.4 + 0.008 - overlap + 0.4 - shared, rel=1e-6)
+    # the CFD surface keeps one solid a kind, mesh components included: snappyHexMesh gets a
+    # patch per kind (member-aware refinement, the mesh audit, the load by part)
+    from rovhydro.cfd import stl_solids
+    from rovhydro.geometry import stl_ascii
+
+    path = tmp_path / "union.stl"
+    path.write_text(stl_ascii(surface), encoding="utf-8")
+    solids = set(stl_solids(path))
+    assert solids == {c.kind for c in comps} and {"buoyancy", "cuboid"} <= solids
     from rovhydro.geometry import simplify
 
     kept = simplify(comps, 1)  # case 1 drops the cuboids: the box and the cad-pod mesh
