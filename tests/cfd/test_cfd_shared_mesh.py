@@ -90,11 +90,30 @@ def test_a_warm_start_from_the_neighbouring_angle_converges_sooner_to_the_same_f
     assert cold.warm_start_from is None
     assert warm.warm_start_from == str((tmp_path / "first").resolve())
     assert (tmp_path / "warm" / "log.mapFields").is_file()
-    print("iterations cold", cold.iterations, "warm", warm.iterations)
+    settled = {name: _settled_at(tmp_path / name, r) for name, r in runs.items()}
+    print("iterations cold", cold.iterations, "warm", warm.iterations, "settled at", settled)
     drag = float(np.hypot(*cold.statistics.mean[:2]))
     band = cold.statistics.std[:2] + warm.statistics.std[:2] + 0.02 * drag
     assert np.all(np.abs(warm.statistics.mean[:2] - cold.statistics.mean[:2]) <= band)
-    assert warm.iterations < cold.iterations, (warm.iterations, cold.iterations)
+    assert settled["warm"] < settled["cold"], settled
+
+
+def _settled_at(case: Path, result) -> int:
+    """The iteration at which the run's stopping rule first held: the solver goes on for a
+    few iterations after the stop request, how many depends on the machine's load, so the
+    run's length is not the measure of how soon it converged."""
+    from rovhydro.cfd import CASE_RECORD, ForceHistory
+    from rovhydro.cfd._forces import is_converged  # the runner's rule, applied afterwards
+
+    record = json.loads((case / CASE_RECORD).read_text(encoding="utf-8"))
+    rule = StoppingRule(**record["spec"]["stopping"])
+    length = float(record["reference_length_m"])
+    h = result.history
+    for n in range(1, len(h) + 1):
+        head = ForceHistory(h.iteration[:n], h.pressure[:n], h.viscous[:n], h.total[:n])
+        if is_converged(head, rule, length):
+            return n
+    return len(h)
 
 
 def test_no_warm_start_from_a_stream_turned_too_far(tmp_path):
