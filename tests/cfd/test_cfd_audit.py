@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 
 from rovhydro.cfd import (
@@ -18,6 +19,7 @@ from rovhydro.cfd import (
     RunStatus,
     StoppingRule,
     projected_area,
+    read_forces,
     run_case,
     stl_solids,
     surface_levels,
@@ -103,12 +105,15 @@ def test_member_aware_refinement_keeps_the_thin_member(tmp_path, thin_stl, openf
     # against 0.009 m²)
     parts = result.forces_by_part
     assert set(parts) == {"cuboid", "frame"}
-    for i, name in enumerate(("X", "Y", "Z", "K", "M", "N")):
-        total = sum(p[name] for p in parts.values())
-        assert total == pytest.approx(result.statistics.mean[i], rel=1e-6, abs=1e-9)
-        pressure = sum(p[f"{name}_pressure"] for p in parts.values())
-        assert pressure == pytest.approx(result.statistics.pressure_mean[i], rel=1e-6, abs=1e-9)
     assert parts["cuboid"]["X"] < parts["frame"]["X"] < 0.0
+    # sampled every few iterations: at each sample the parts sum to the total, pressure too
+    histories = [read_forces(case, f"forces_body_{kind}") for kind in ("cuboid", "frame")]
+    assert 1 < len(histories[0]) < len(result.history)
+    at = np.isin(result.history.iteration, histories[0].iteration)
+    assert np.allclose(sum(h.total for h in histories), result.history.total[at], rtol=1e-6)
+    assert np.allclose(
+        sum(h.pressure for h in histories), result.history.pressure[at], rtol=1e-6, atol=1e-12
+    )
 
 
 def test_grid_study_levels_keep_the_member_regions_snappy_levels():

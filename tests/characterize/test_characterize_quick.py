@@ -81,8 +81,8 @@ def test_reduced_quick_end_to_end_and_a_mass_change_reuses_the_cfd(tmp_path):
     parts = json.loads((out / "forces_by_part.json").read_text(encoding="utf-8"))
     (label,) = parts
     assert {"frame", "buoyancy"} <= set(parts[label])
-    x = sum(p["X"] for p in parts[label].values())
-    assert x == pytest.approx(forces.extra_float("X_uncorrected")[0], rel=1e-6)
+    x = sum(p["X"] for p in parts[label].values())  # sampled every window/5 iterations
+    assert x == pytest.approx(forces.extra_float("X_uncorrected")[0], rel=2e-2)
     # the bluff-body correction adds drag (every factor > 1), less than the largest factor
     assert 1.0 < forces.forces[0, 0] / x < 1.0 / (1.0 - 0.5642)
     assert 'id="loads-by-part"' in report and "after the bluff correction" in report

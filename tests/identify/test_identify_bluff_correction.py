@@ -53,6 +53,12 @@ def test_only_the_pressure_load_of_each_part_is_scaled():
     assert total[0] == pytest.approx(-90.0 * FRAME - 10.0 - 50.0 * CUBE - 5.0)
     assert total[5] == pytest.approx(4.0 * FRAME)
     assert left == ("antenna",)
+    # with the run's own window mean as the total (the parts are sampled): total + (k − 1)·p
+    own = np.zeros(6)
+    own[0] = -156.0
+    with_total, _ = corrected_load(parts, total=own)
+    assert with_total[0] == pytest.approx(-156.0 - 90.0 * (FRAME - 1) - 50.0 * (CUBE - 1))
+    assert with_total[5] == pytest.approx(4.0 * (FRAME - 1))
 
 
 def _table():

@@ -18,6 +18,10 @@ from ._spec import RunSpec, WallTreatment
 
 FORCES_NAME = "forces"
 BREAKDOWN_PREFIX = "forces_"  # one ``forces`` object a wall patch: the load of each part
+# samples of the load by part in an averaging window: each ``forces`` object evaluates the
+# viscous stress over the whole mesh, so five of them every iteration cost 37 % more per
+# iteration, every window/5 iterations 7 % (bench/breakdown_cost.py): two samples a window
+BREAKDOWN_SAMPLES = 2
 
 
 def _turbulence_fields(spec: RunSpec) -> dict[str, float]:
@@ -175,7 +179,8 @@ def control_dict(
     Fields are written only at the end (``writeInterval`` = ``endTime``). ``forces`` are about
     the reference point in the body frame, in newtons (``rho rhoInf``). Each patch of
     ``breakdown_patches`` gets its own ``forces_<patch>`` object about the same point: the load
-    of each part of the body, which sum to ``forces``.
+    of each part of the body, which sum to ``forces``, evaluated every window /
+    :data:`BREAKDOWN_SAMPLES` iterations (time steps).
     """
     steady = spec.solver == "simpleFoam"
     end = spec.stopping.max_iterations * (1.0 if steady else time_step_s)
@@ -184,6 +189,14 @@ def control_dict(
     pitch_axis = tuple(float(c) for c in np.cross(lift_dir, drag_dir))
     turb = "omega" if spec.turbulence_model == "kOmegaSST" else "epsilon"
     common = {"writeControl": "timeStep", "writeInterval": 1, "log": False}
+    every = max(1, spec.stopping.window // BREAKDOWN_SAMPLES)
+    sampled = {
+        "executeControl": "timeStep",
+        "executeInterval": every,
+        "writeControl": "timeStep",
+        "writeInterval": every,
+        "log": False,
+    }
     return {
         "application": spec.solver,
         "startFrom": "latestTime",
@@ -219,7 +232,7 @@ def control_dict(
                     "rhoInf": spec.fluid.rho,
                     "CofR": spec.reference_point_m,
                 }
-                | common
+                | sampled
                 for patch in breakdown_patches
             },
             "forceCoeffs": {

@@ -153,9 +153,10 @@ def window_statistics(history: ForceHistory, window: int) -> ForceStatistics:
 
 
 def read_force_breakdown(
-    case_dir: str | Path, window: int, factor: float = 1.0, prefix: str = "forces_"
+    case_dir: str | Path, since: float, factor: float = 1.0, prefix: str = "forces_"
 ) -> dict[str, dict[str, float]]:
-    """The mean load of each part over the final ``window`` iterations, from the
+    """The mean load of each part over its samples from iteration (or time) ``since`` on
+    (the run's averaging window; the last sample if none is that late), from the
     ``forces_body_<part>`` objects (:func:`rovhydro.cfd._dicts.control_dict`), keyed by part:
     ``{part: {"X": …, …, "N": …, "X_pressure": …, …}}`` [N, N·m], each a share of the run's
     ``forces`` (totals, and their pressure parts). Empty when the case has no breakdown."""
@@ -167,7 +168,8 @@ def read_force_breakdown(
         except (FileNotFoundError, ValueError):
             continue
         part = folder.name[len(prefix) :].removeprefix("body_")
-        stats = window_statistics(history, window)
+        late = int(np.count_nonzero(history.iteration >= since - 1e-9))
+        stats = window_statistics(history, max(1, late))
         out[part] = {name: float(stats.mean[i]) for i, name in enumerate(FORCE_NAMES)} | {
             f"{name}_pressure": float(stats.pressure_mean[i]) for i, name in enumerate(FORCE_NAMES)
         }

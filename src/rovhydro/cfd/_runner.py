@@ -456,7 +456,8 @@ def run_case(
         if is_diverging(history):
             raise _Failure(RunStatus.DIVERGED, f"{solver}: forces diverged", log)
         result.statistics = window_statistics(history, rule.window)
-        result.forces_by_part = read_force_breakdown(case, result.statistics.window, scale)
+        since = float(history.iteration[-result.statistics.window])  # the window's first
+        result.forces_by_part = read_force_breakdown(case, since, scale)
         if result.iterations:
             result.timings_s["per_iteration"] = result.timings_s["solve"] / result.iterations
         result.y_plus = read_y_plus(case, _wall_faces(result.mesh, record))

@@ -200,8 +200,13 @@ def _bluff_corrected(table, records, parts_of: dict[str, dict]) -> ForceTable:
     factors = bluff_factors()
     corrected: dict[str, np.ndarray] = {}
     left: set[str] = set()
+    ids = list(table.run_id)
     for run_id, parts in parts_of.items():
-        corrected[run_id], kinds = corrected_load(parts, factors)
+        if run_id not in ids:
+            continue
+        # the run's own window mean plus the parts' corrections (the parts are sampled)
+        total = np.asarray(table.forces[ids.index(run_id)], dtype=float)
+        corrected[run_id], kinds = corrected_load(parts, factors, total)
         left.update(kinds)
     for r in records:
         if r.mirror_of in corrected:

@@ -404,6 +404,7 @@ def _part_rows(out_dir: Path, corrected: bool) -> tuple[list[dict], list[str]]:
         shares = {k: p[axis] / total for k, p in parts.items()} if total else {}
         kinds.update(shares)
         after = float(corrected_load(parts)[0]["XYZ".index(axis)]) if corrected else None
+        # (from the parts' samples: within the run's window spread of forces.csv's value)
         rows.append(
             {"label": label, "axis": axis, "total": total, "corrected": after, "shares": shares}
         )

@@ -59,20 +59,26 @@ def bluff_factors(method: ModelFormError | None = None) -> dict[str, float]:
 
 
 def corrected_load(
-    parts: Mapping[str, Mapping[str, float]], factors: Mapping[str, float] | None = None
+    parts: Mapping[str, Mapping[str, float]],
+    factors: Mapping[str, float] | None = None,
+    total: np.ndarray | None = None,
 ) -> tuple[np.ndarray, tuple[str, ...]]:
     """(X … N corrected [N, N·m], the kinds left uncorrected) of one run's load by part
-    (``{kind: {"X": …, "X_pressure": …, …}}``, as ``rovhydro.cfd.read_force_breakdown``)."""
+    (``{kind: {"X": …, "X_pressure": …, …}}``, as ``rovhydro.cfd.read_force_breakdown``):
+    ``total`` (the run's own window mean; default: the sum of the parts) plus each part's
+    pressure load times (factor − 1)."""
     factors = bluff_factors() if factors is None else factors
-    total = np.zeros(6)
+    out = np.zeros(6)
     left = []
     for kind, load in parts.items():
         every = np.array([load[f] for f in FORCES], dtype=float)
         pressure = np.array([load.get(f"{f}_pressure", load[f]) for f in FORCES], dtype=float)
         if kind not in factors:
             left.append(kind)
-        total += every + (factors.get(kind, 1.0) - 1.0) * pressure
-    return total, tuple(sorted(left))
+        out += (0.0 if total is not None else every) + (factors.get(kind, 1.0) - 1.0) * pressure
+    if total is not None:
+        out += np.asarray(total, dtype=float)
+    return out, tuple(sorted(left))
 
 
 def correct_force_table(
