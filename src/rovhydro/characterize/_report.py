@@ -553,6 +553,7 @@ def build_report_data(
         "forces on each axis against the signed speed: points = runs, line = the identified "
         "model (captive force −C_A(ν)ν − D(ν)ν)",
     )
+    corrected = any(name.endswith(UNCORRECTED_SUFFIX) for name in ours.extra)
     if experiment is not None:
         comparison = compare_with_experiment(model, experiment)
         data.comparison = [c.as_dict() for c in comparison]
@@ -563,7 +564,7 @@ def build_report_data(
                 f"error = (value − experiment)/|experiment|; mean |error| of rovhydro "
                 f"{mean:.1f} %. rovhydro's value is its identified model at that speed."
             )
-            if any(name.endswith(UNCORRECTED_SUFFIX) for name in ours.extra):
+            if corrected:
                 held = [
                     abs(c.ours_error_pct)
                     for c in comparison
@@ -588,9 +589,7 @@ def build_report_data(
     _drag_reynolds_section(data, out_dir, vehicle, props, png_figure)
     _stability_section(data, out_dir, png_figure)
     data.mesh_audits = _audit_rows(out_dir)
-    data.loads_by_part, data.part_kinds = _part_rows(
-        out_dir, any(name.endswith(UNCORRECTED_SUFFIX) for name in ours.extra)
-    )
+    data.loads_by_part, data.part_kinds = _part_rows(out_dir, corrected)
     data.uncertainty, data.uncertainty_note = _uncertainty_rows(out_dir, experiment)
     _sensitivity_section(data, out_dir, model_file, png_figure)
     for name in SCENARIOS:
