@@ -3,10 +3,15 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
+# numba's kernels compiled once into its on-disk cache while the linters run (one core each):
+# otherwise every pytest worker whose first test simulates compiles its own copy at once
+python3 scripts/compile_kernels.py &
+kernels=$!
 # lint and format (ruff), types (mypy over src/; both configured in pyproject.toml), then the tests
 python3 -m ruff check src tests
 python3 -m ruff format --check src tests
 python3 -m mypy
+wait "$kernels"
 # the tests run on every core (pytest-xdist); the tests that read one expensive session fixture
 # (a characterize of the example, the reference campaign) share a worker, so each is made once:
 # tests/conftest.py groups them. ROVHYDRO_TEST_WORKERS=0 runs them in this one process.
