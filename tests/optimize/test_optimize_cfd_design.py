@@ -157,3 +157,22 @@ def test_seed002_table19_reductions_follow_from_its_forces():
     assert row.x_reduction_pct == pytest.approx(x[2], abs=1e-3)
     assert row.z_reduction_pct == pytest.approx(z[2], abs=1e-3)
     assert math.isclose(row.x_reduction_pct, 20.1128, abs_tol=1e-3)
+
+
+def test_the_journal_fingerprint_changes_with_the_water_and_the_settings_only():
+    """The study's journal fingerprint (``objective_fingerprint``): the same inputs give the
+    same value; the ROV-1000's fluid changed (sea → fresh, as examples/rov1000.toml was on
+    2026-12-24) or a CFD setting changed gives another, so no stale evaluation is reused."""
+    from rovhydro.cfd import RunSpec
+    from rovhydro.optimize._study import objective_fingerprint
+
+    vehicle = load_vehicle(Path(__file__).parents[2] / "examples" / "rov1000.toml")
+    geometry = {"component": [{"name": "block", "shape": "box"}]}
+    template = RunSpec.vehicle_template(vehicle)
+    base = objective_fingerprint(vehicle, geometry, template, "X", (0.5144,))
+    assert base == objective_fingerprint(vehicle, geometry, template, "X", (0.5144,))
+    sea = vehicle.model_copy(update={"fluid": {"kind": "sea", "temperature_c": 15.0}})
+    assert objective_fingerprint(sea, geometry, template, "X", (0.5144,)) != base
+    finer = template.with_mesh_level(template.mesh_level + 1)
+    assert objective_fingerprint(vehicle, geometry, finer, "X", (0.5144,)) != base
+    assert objective_fingerprint(vehicle, geometry, template, "X", (1.0,)) != base

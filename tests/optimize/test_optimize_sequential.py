@@ -127,6 +127,31 @@ def test_interrupted_run_resumes_from_the_journal(tmp_path):
     assert [e.params for e in fresh.evaluations] == [e.params for e in result.evaluations]
 
 
+def test_journal_entries_of_another_objective_are_not_reused(tmp_path):
+    """A journal is a cache of one objective: entries written under another fingerprint
+    (the vehicle file or the CFD settings changed between two runs into one folder) are
+    left out and counted, never taken as this objective's values."""
+    first = Counted(block_drag)
+    minimize_sequential(first, BLOCK, budget=6, folder=tmp_path, seed=4, fingerprint="sea")
+    lines = (tmp_path / JOURNAL_NAME).read_text().splitlines()
+    assert [json.loads(line)["fingerprint"] for line in lines] == ["sea"] * 6
+
+    def heavier(p):  # the same design space, another objective (denser water)
+        return 1.025 * block_drag(p)
+
+    other = Counted(heavier)
+    result = minimize_sequential(
+        other, BLOCK, budget=6, folder=tmp_path, seed=4, fingerprint="fresh"
+    )
+    assert result.n_reused == 0 and result.n_stale == 6 and len(other.calls) == 6
+    assert result.to_dict()["n_stale"] == 6
+    assert result.best_value == pytest.approx(1.025 * block_drag(result.best_params))
+
+    again = Counted(block_drag)
+    same = minimize_sequential(again, BLOCK, budget=6, folder=tmp_path, seed=4, fingerprint="sea")
+    assert same.n_reused == 6 and same.n_stale == 6 and again.calls == []
+
+
 def test_journal_entries_outside_the_space_are_never_the_optimum(tmp_path):
     cheat = {"params": {"chamfer_deg": 27.5, "arc_mm": 290.0}, "value": 0.0, "phase": "initial"}
     (tmp_path / JOURNAL_NAME).write_text(json.dumps(cheat) + "\n")

@@ -79,6 +79,11 @@ def study_lines(study: Any, files: dict[str, str]) -> list[str]:
         f"({result.n_calls} new evaluations, {result.n_reused} from the journal, "
         f"{study.n_cfd_runs} CFD runs in the store)"
     ]
+    if result.n_stale:
+        lines.append(
+            f"{result.n_stale} journal entries of another vehicle or other settings were not "
+            "reused (made before the vehicle file or the CFD settings changed; kept in the journal)"
+        )
     lines += [
         f"{c.model} at {c.speed_m_s:g} m/s: X-drag {c.baseline_x_drag_n:.4g} → "
         f"{c.optimum_x_drag_n:.4g} N (reduction {c.x_reduction_pct:.1f} %), |Z| "

@@ -52,7 +52,8 @@ class OptimizationResult:
 
     ``best`` is the feasible evaluation with the lowest value; ``surrogate`` the GP fitted to the
     evaluations (None with fewer than two successful ones); ``n_calls`` the objective calls made by
-    this run and ``n_reused`` the evaluations taken from the journal.
+    this run and ``n_reused`` the evaluations taken from the journal; ``n_stale`` the journal's
+    entries left unused because they were made for another objective (another fingerprint).
     """
 
     space: DesignSpace
@@ -62,6 +63,7 @@ class OptimizationResult:
     n_calls: int
     n_reused: int
     journal: Path | None = None
+    n_stale: int = 0
 
     @property
     def best_params(self) -> dict[str, float]:
@@ -80,6 +82,7 @@ class OptimizationResult:
             "n_evaluations": len(self.evaluations),
             "n_calls": self.n_calls,
             "n_reused": self.n_reused,
+            "n_stale": self.n_stale,
             "parameters": [
                 {"name": p.name, "lower": p.lower, "upper": p.upper} for p in self.space.parameters
             ],
@@ -115,6 +118,7 @@ def minimize_sequential(
     seed: int = 0,
     xi: float = 0.0,
     progress: Callable[[Evaluation], None] | None = None,
+    fingerprint: str | None = None,
 ) -> OptimizationResult:
     """Minimise ``objective`` over ``space`` with at most ``budget`` evaluations.
 
@@ -131,6 +135,11 @@ def minimize_sequential(
     xi : expected-improvement margin in standard deviations of the observed values [-];
         0 (plain EI) converges best, a positive margin explores more.
     progress : called with each :class:`Evaluation` as it finishes (e.g. a progress bar).
+    fingerprint : what the objective is (e.g. a hash of the vehicle and the CFD settings),
+        written into every journal entry; entries with another fingerprint (or none) are not
+        reused — a journal is a cache of *this* objective, and the vehicle or settings may have
+        changed between two runs into one folder (counted in ``n_stale``). None: every entry
+        of the journal is taken as this objective's.
 
     Returns
     -------
@@ -144,7 +153,7 @@ def minimize_sequential(
     if n_initial < 1:
         raise ValueError(f"n_initial: must be ≥ 1, got {n_initial}")
     journal = EvaluationJournal(folder) if folder is not None else None
-    history = _from_journal(journal, space)
+    history, n_stale = _from_journal(journal, space, fingerprint)
     seen = {parameter_key(e.params, space.names) for e in history}
     n_reused, n_calls = len(history), 0
 
@@ -163,6 +172,7 @@ def minimize_sequential(
                     "value": value,
                     "phase": phase,
                     "seconds": time.perf_counter() - start,
+                    **({} if fingerprint is None else {"fingerprint": fingerprint}),
                 }
             )
         history.append(evaluation)
@@ -190,16 +200,23 @@ def minimize_sequential(
         if candidate is None:
             break
         evaluate(space.from_unit(candidate), SURROGATE)
-    return _result(space, history, n_calls, n_reused, journal, seed)
+    return _result(space, history, n_calls, n_reused, journal, seed, n_stale)
 
 
-def _from_journal(journal: EvaluationJournal | None, space: DesignSpace) -> list[Evaluation]:
-    """The journal's entries that belong to ``space`` (all names, inside bounds, feasible)."""
+def _from_journal(
+    journal: EvaluationJournal | None, space: DesignSpace, fingerprint: str | None = None
+) -> tuple[list[Evaluation], int]:
+    """The journal's entries that belong to ``space`` (all names, inside bounds, feasible)
+    and, with a ``fingerprint``, to this objective; and the count left out for another one."""
     if journal is None:
-        return []
+        return [], 0
     history: list[Evaluation] = []
     keys = set()
+    stale = 0
     for record in journal.records:
+        if fingerprint is not None and record.get("fingerprint") != fingerprint:
+            stale += 1
+            continue
         params = record["params"]
         if not all(n in params for n in space.names):
             continue
@@ -218,7 +235,7 @@ def _from_journal(journal: EvaluationJournal | None, space: DesignSpace) -> list
                 reused=True,
             )
         )
-    return history
+    return history, stale
 
 
 def _initial_design(space: DesignSpace, n: int, seed: int) -> Iterator[dict[str, float]]:
@@ -323,7 +340,7 @@ def _surrogate(space: DesignSpace, history: list[Evaluation], seed: int) -> Gaus
     )
 
 
-def _result(space, history, n_calls, n_reused, journal, seed) -> OptimizationResult:
+def _result(space, history, n_calls, n_reused, journal, seed, n_stale=0) -> OptimizationResult:
     ok = [e for e in history if e.value is not None]
     if not ok:
         raise ValueError(
@@ -339,4 +356,5 @@ def _result(space, history, n_calls, n_reused, journal, seed) -> OptimizationRes
         n_calls=n_calls,
         n_reused=n_reused,
         journal=None if journal is None else journal.path,
+        n_stale=n_stale,
     )

@@ -12,6 +12,8 @@ study re-run with the same arguments reuses every finished evaluation.
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
@@ -207,7 +209,16 @@ def run_study(
 
     model = cfd(model_geometry)
     result = minimize_sequential(
-        model, space, budget, n_initial=n_initial, folder=out, seed=seed, progress=progress
+        model,
+        space,
+        budget,
+        n_initial=n_initial,
+        folder=out,
+        seed=seed,
+        progress=progress,
+        fingerprint=objective_fingerprint(
+            vehicle, model_geometry, model.template, objective, speeds
+        ),
     )
     study = Study(result, baseline_values(whole, bound), bound, measures, model)
     models = [(BLOCK_ONLY if block_only_model else WHOLE_VEHICLE, model)]
@@ -216,6 +227,24 @@ def run_study(
     for name, objective_of in models:
         study.comparisons.append(_compare(study, name, objective_of))
     return study
+
+
+def objective_fingerprint(
+    vehicle, geometry: dict, template: RunSpec, objective: str, speeds: Sequence[float]
+) -> str:
+    """What one evaluation of the study depends on, hashed (SHA-256, 16 hex digits): the
+    vehicle (its fluid, mass and geometry), the geometry optimised, the CFD settings, the
+    objective and the speeds. The journal reuses only entries with this fingerprint, so a
+    changed vehicle file or setting never brings back values of the old one."""
+    data = {
+        "vehicle": vehicle.model_dump(mode="json"),
+        "geometry": geometry,
+        "template": template.as_dict(),
+        "objective": objective,
+        "speeds": [float(s) for s in speeds],
+    }
+    text = json.dumps(data, sort_keys=True, default=str)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
 def _refine_present(template: RunSpec, geometry: dict) -> RunSpec:
