@@ -11,14 +11,18 @@ import pytest
 from foamlib import FoamFile
 
 from rovhydro.cfd import (
+    PLATE_AS_WALL,
     Domain,
     RunSpec,
     StoppingRule,
     audit_passes,
+    read_case_record,
     run_case,
     stl_solids,
     write_body_case,
     write_mrf_case,
+    write_rotating_mesh_case,
+    write_srf_case,
 )
 from rovhydro.cfd._audit import porous_zone_audit
 from rovhydro.cfd._porous import (
@@ -29,7 +33,7 @@ from rovhydro.cfd._porous import (
     parse_porous_solid,
     split_porous,
 )
-from rovhydro.cfd._runner import parse_check_mesh
+from rovhydro.cfd._runner import _porous_coefficients, parse_check_mesh
 from rovhydro.cfd._surface import porous_as_walls, write_components_stl
 from rovhydro.empirical import perforated_plate_cd
 from rovhydro.geometry import Box, PerforatedPlate, Pose
@@ -199,6 +203,53 @@ def test_a_rotating_case_keeps_a_porous_plate_as_a_solid_wall(tmp_path):
         "cuboid",
         "panel",
     ]
+    # and says so: the record names the plate meshed solid, in the sentence the run carries
+    fused = record["porous_as_walls"]
+    assert fused["plates"] == [{"zone": "porous_0", "region": "panel", "open_area_ratio": BETA}]
+    assert fused["note"].startswith(PLATE_AS_WALL) and "porous_0" in fused["note"]
+    assert read_case_record(tmp_path / "mrf").porous_as_walls == fused
+    turning = write_rotating_mesh_case(tmp_path / "mesh", spec, stl, (0.0, 0.0, 0.5), 1.0, 8)
+    assert PLATE_AS_WALL in turning["porous_as_walls"]["note"]
+    assert "porous_zones" not in turning
+
+
+def test_fv_options_of_an_srf_zone_name_the_relative_velocity():
+    # v1912 explicitPorositySource::read: UNames from its coefficients, default (U)
+    zone = {"zone": "porous_0", "resistance_k": 2.0, "normal": [1.0, 0.0, 0.0]}
+    towed = fv_options([zone], {"porous_0": 0.04})["porous_0"]["explicitPorositySourceCoeffs"]
+    assert "UNames" not in towed  # a towed case's bytes as before: the default U
+    srf = fv_options([zone | {"velocity": "Urel"}], {"porous_0": 0.04})["porous_0"]
+    assert srf["explicitPorositySourceCoeffs"]["UNames"] == ("Urel",)
+
+
+def test_an_srf_case_keeps_the_perforated_plate_a_zone_resisting_urel(tmp_path):
+    # SRFSimpleFoam solves Urel, the water's velocity relative to the turning body: the zone
+    # stays, its resistance on Urel, and every load object counts it on Urel
+    block = Box(name="block", kind="cuboid", pose=Pose((0.0, 0.25, 0.15)), size_m=(0.1,) * 3)
+    stl = write_components_stl([_plate(BETA, 0.25, "open"), block], tmp_path / "v.stl")
+    spec = RunSpec.along("+x", 1.0, WATER, domain=PLATE_DOMAIN)
+    record = write_srf_case(tmp_path / "srf", spec, stl, (0.0, 0.0, 0.5), (0.0, 0.0, 0.0))
+    case = tmp_path / "srf"
+    assert "porous_as_walls" not in record
+    (zone,) = record["porous_zones"]
+    assert zone["velocity"] == "Urel" and read_case_record(case).porous_zones == [zone]
+    assert sorted(stl_solids(case / "constant" / "triSurface" / "body.stl")) == ["cuboid"]
+    coeffs = FoamFile(case / "system" / "fvOptions")["porous_0"]["explicitPorositySourceCoeffs"]
+    assert list(coeffs["UNames"]) == ["Urel"]
+    f = coeffs["DarcyForchheimerCoeffs"]["f"]
+    np.testing.assert_allclose(f.value, np.array([1, 10, 10]) * K_HAND / 0.02, rtol=1e-6)
+    functions = FoamFile(case / "system" / "controlDict")["functions"]
+    loads = [functions[k] for k in functions if functions[k]["type"] in ("forces", "forceCoeffs")]
+    assert loads and all(v["porosity"] is True and v["U"] == "Urel" for v in loads)
+    # the runner's rewrite with the meshed thickness keeps Urel: t_zone is the audit's
+    _porous_coefficients(
+        case,
+        read_case_record(case),
+        {"porous_zones": {"porous_0": {"zone_thickness_m": 0.025}}},
+    )
+    coeffs = FoamFile(case / "system" / "fvOptions")["porous_0"]["explicitPorositySourceCoeffs"]
+    assert list(coeffs["UNames"]) == ["Urel"]
+    assert coeffs["DarcyForchheimerCoeffs"]["f"].value[0] == pytest.approx(K_HAND / 0.025)
 
 
 def test_a_case_without_perforated_plates_keeps_its_bytes(tmp_path, box_stl):
@@ -268,6 +319,52 @@ def test_perforated_plate_drag_against_taylor_and_idelchik(tmp_path, openfoam):
     model = FoamFile(tmp_path / "case" / "system" / "fvOptions")["porous_0"]
     f = model["explicitPorositySourceCoeffs"]["DarcyForchheimerCoeffs"]["f"]
     assert f.value[0] == pytest.approx(K_HAND / zone["zone_thickness_m"], rel=1e-6)
+
+
+# The same plate in pure rotation (SRF), its centre ARM_M from the axis z: its strip at y
+# moves at −Ω y along x, so the water meets it at Ω y along its normal, and the translation
+# law strip by strip gives by hand, a = 0.1 m its half-width in y, b = 0.2 m its height:
+#   X = C_D ½ρΩ²b [(R + a)³ − (R − a)³]/3 = 20.229 C_D N,
+#   N = −∫ y dX = −C_D ½ρΩ²b [(R + a)⁴ − (R − a)⁴]/4 = −10.381 C_D N·m
+# (R = 0.5 m, Ω = 2 rad/s: 1 m/s at the centre, the speed of the towed test above)
+ARM_M, SPIN = 0.5, 2.0
+
+
+@pytest.mark.slow
+def test_a_perforated_plate_in_pure_rotation_resists_its_velocity_relative_to_the_plate(
+    tmp_path, openfoam
+):
+    stl = write_components_stl([_plate(BETA, ARM_M)], tmp_path / "plate.stl")
+    spec = RunSpec(
+        (1.0, 0.0, 0.0),
+        WATER,
+        mesh_level=0,
+        n_layers=0,
+        domain=PLATE_DOMAIN,
+        stopping=StoppingRule(tolerance=1e-3, window=20, max_iterations=200),
+    )
+    write_srf_case(tmp_path / "case", spec, stl, (0.0, 0.0, SPIN), (0.0, 0.0, 0.0))
+    result = run_case(tmp_path / "case", timeout_s=900)
+    assert result.status.has_forces, result.message
+    assert result.mesh_audit["porous_zones"]["porous_0"]["cells"] > 0
+    # v1912 fv::option::checkApplied warns "Source porous_0 defined for field U but never
+    # used" when the zone names a field the solver does not solve (measured without UNames:
+    # N = −14.5 N·m, the undisturbed stream's load on a plate that slows nothing)
+    assert "never used" not in (tmp_path / "case" / "log.SRFSimpleFoam").read_text()
+    unit = 0.5 * WATER.rho * SPIN**2 * 0.2
+    x_unit = unit * ((ARM_M + 0.1) ** 3 - (ARM_M - 0.1) ** 3) / 3
+    n_unit = -unit * ((ARM_M + 0.1) ** 4 - (ARM_M - 0.1) ** 4) / 4
+    assert x_unit == pytest.approx(20.229, rel=1e-4) and n_unit == pytest.approx(-10.381, rel=1e-4)
+    cd = perforated_plate_cd(BETA, 1.17)  # Taylor with Idelchik's K: 0.6932, as towed
+    x, n = result.statistics.mean[0], result.statistics.mean[5]
+    assert math.isclose(n, cd * n_unit, rel_tol=CD_TOLERANCE), f"N {n:.3f} N·m"
+    assert math.isclose(x, cd * x_unit, rel_tol=CD_TOLERANCE), f"X {x:.3f} N"
+    # between nothing and the solid square plate (Hoerner's C_D 1.17), and below the load K of
+    # a zone that would not slow the flow through it
+    assert 0.0 > n > max(1.17, K_HAND) * n_unit
+    assert result.statistics.pressure_mean[5] == 0.0  # all of it the zone's
+    model = FoamFile(tmp_path / "case" / "system" / "fvOptions")["porous_0"]
+    assert list(model["explicitPorositySourceCoeffs"]["UNames"]) == ["Urel"]
 
 
 @pytest.mark.slow

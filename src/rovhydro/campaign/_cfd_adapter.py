@@ -75,6 +75,14 @@ def _log_path(case: Path, status: RunStatus, solver: str) -> str | None:
     return str(logs[-1]) if logs else None
 
 
+def run_message(message: str, record: dict | None) -> str:
+    """The run's message, with the sentence of a rotating case (``record``) whose perforated
+    plates were meshed as walls (``porous_as_walls``, ``rovhydro.cfd.PLATE_AS_WALL``): the
+    store, ``campaign status`` and the forces.csv notes then name the substitution."""
+    note = ((record or {}).get("porous_as_walls") or {}).get("note")
+    return "; ".join(m for m in (message, note) if m)
+
+
 def run_task(task: RunTask) -> dict:
     """Generate, mesh and run the case of ``task`` in ``task.case_dir``; a plain result.
 
@@ -116,11 +124,12 @@ def run_task(task: RunTask) -> dict:
             "wall_s": time.monotonic() - start,
         }
     stats = result.statistics
+    message = run_message(result.message, record if task.run.rotates else None)
     if result.mesh_audit is not None:  # the run folder keeps the audit beside result.json
         write_audit(task.run_dir, result.mesh_audit)
     return {
         "status": result.status.value,
-        "message": result.message,
+        "message": message,
         "forces": None if stats is None else [float(x) for x in stats.mean],
         "forces_std": None if stats is None else [float(x) for x in stats.std],
         "window": None if stats is None else stats.window,

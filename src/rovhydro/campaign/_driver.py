@@ -167,8 +167,12 @@ def plan_campaign(
 
         shared |= arm_mesh_groups(runs, computed, template.reference_point_m, surface.vertices)
     shared |= {i: shared[j] for i, j in pairs.items() if j in shared}  # a mirror: its source's
+    from ._rotation import has_porous_plates
+
+    porous = has_porous_plates(local_stl)  # a pure rotation is then an SRF case
     identities = [
-        identity_record(sha, run, template, openfoam, shared.get(i)) for i, run in enumerate(runs)
+        identity_record(sha, run, template, openfoam, shared.get(i), porous)
+        for i, run in enumerate(runs)
     ]
     ids = [run_id(identity) for identity in identities]
     planned = tuple(

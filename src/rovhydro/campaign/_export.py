@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rovhydro.cfd import REFINEMENT_RATIO
+from rovhydro.cfd import PLATE_AS_WALL, REFINEMENT_RATIO
 from rovhydro.spec import FORCES, ForceTable, force_table_text, move_loads
 
 from ._lock import write_atomic
@@ -74,6 +74,9 @@ def records_force_table(records: Sequence[RunRecord], note: str) -> ForceTable:
         notes=(
             note,
             *moved,
+            # a rotating run whose perforated plates were meshed solid (rovhydro.cfd's
+            # porous_as_walls): its forces are those of solid plates
+            *(f"{r.id} {r.label}: {r.message}" for r in usable if PLATE_AS_WALL in r.message),
             *(
                 f"not exported: {r.id} {r.label} ({r.status.value}) {r.message or ''}".rstrip()
                 for r in records

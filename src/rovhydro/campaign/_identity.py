@@ -56,10 +56,10 @@ def openfoam_version() -> str:
     return f"OpenFOAM {api[1]} patch={patch[1] if patch else '?'}"
 
 
-def _rotation_method() -> str:
-    from ._rotation import ROTATION_METHOD
+def _rotation_method(run: CampaignRun, porous: bool) -> str:
+    from ._rotation import rotation_method
 
-    return ROTATION_METHOD
+    return rotation_method(run, porous)
 
 
 def _arm_frame() -> str:
@@ -84,11 +84,14 @@ def identity_record(
     template: RunSpec,
     openfoam: str,
     shared_directions: tuple | None = None,
+    porous: bool = False,
 ) -> dict:
     """Everything the run id is a hash of, as plain JSON-able data.
 
     ``shared_directions``: the flow directions of the runs whose shared mesh this run uses
     (:func:`shared_mesh_groups`); that mesh differs from the run's own, so does the id.
+    ``porous``: the surface has perforated plates meshed as porous zones, which makes a pure
+    rotation an SRF case (``rotation_method``; a surface without them: the ids as before).
     """
     return {
         "surface_sha256": surface_sha256,
@@ -96,7 +99,7 @@ def identity_record(
             "kind": "rotating" if run.rotates else "towed",
             "nu": list(run.nu),
             "mesh_level": run.mesh_level,
-            **({"rotation_method": _rotation_method()} if run.rotates else {}),
+            **({"rotation_method": _rotation_method(run, porous)} if run.rotates else {}),
             **({"arm_frame": _arm_frame()} if run.rotates and any(run.velocity) else {}),
             **({"shared_mesh": [list(d) for d in shared_directions]} if shared_directions else {}),
         },

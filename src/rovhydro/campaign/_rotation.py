@@ -3,9 +3,10 @@ rotating cases.
 
 A run at ν = (V, Ω) is written by :func:`rovhydro.cfd.write_mrf_case` (the default,
 ``ROTATION_METHOD``: a spherical MRF zone around the body turning about the reference point,
-inside a stationary domain with the towing stream −V) or, as a comparison, by
+inside a stationary domain with the towing stream −V) or by
 :func:`rovhydro.cfd.write_srf_case` (the whole domain turning about the point where the
-vehicle's velocity vanishes, :meth:`CampaignRun.rotation_centre`). docs/campaign.md compares
+vehicle's velocity vanishes, :meth:`CampaignRun.rotation_centre`): the method of a pure
+rotation of a vehicle with perforated plates (:func:`rotation_method`), else a comparison. docs/campaign.md compares
 them against the rotating-mesh reference (bench/rotation.py).
 """
 
@@ -21,6 +22,31 @@ from rovhydro.cfd import ROTATION_METHODS, RunSpec, write_mrf_case, write_srf_ca
 from ._matrix import CampaignRun, vector3
 
 ROTATION_METHOD = "mrf"
+
+
+def has_porous_plates(stl_path: str | Path) -> bool:
+    """Whether a surface carries perforated plates meshed as porous zones (its
+    ``porous:…`` solids, :func:`rovhydro.cfd.surface_kinds`' regions beyond its walls)."""
+    from rovhydro.cfd import stl_solids
+
+    return any(name.startswith("porous:") for name in stl_solids(stl_path))
+
+
+def rotation_method(run: CampaignRun, porous: bool) -> str:
+    """The method of a rotating run on a surface with (``porous``) or without perforated plates.
+
+    A pure rotation (V = 0) of a surface with porous plates is an SRF case
+    (:func:`rovhydro.cfd.write_srf_case`): SRFSimpleFoam solves the velocity relative to the
+    body, on which the plates' resistance must act, and an MRF case would mesh them solid
+    (v1912's porosity resists MRF's absolute velocity, wrong by Ω × r). For a pure rotation
+    SRF turns about the CG, its wake is a weak swirl and its fixed outer faces do no harm
+    (bench/rotation.py: N at 0.915 of the rotating-mesh reference, MRF 0.913). Everything
+    else is :data:`ROTATION_METHOD` (MRF): an arm run's SRF would over-constrain the wake
+    leaving the domain (16 % too much drag, docs/campaign.md), so its perforated plates are
+    walls and the run says so (``rovhydro.cfd`` ``porous_as_walls``, the run's message)."""
+    if porous and not any(run.velocity):
+        return "srf"
+    return ROTATION_METHOD
 
 
 def nominal_stream(run: CampaignRun, reference_point_m, vertices: np.ndarray) -> np.ndarray:
@@ -71,13 +97,16 @@ def write_rotating_case(
     template: RunSpec,
     run: CampaignRun,
     stl_path: str | Path,
-    method: str = ROTATION_METHOD,
+    method: str | None = None,
     shared_streams=None,
 ) -> dict:
     """Write the case of a rotating run (``mrf`` or ``srf``); returns the case record.
 
-    ``shared_streams``: the nominal velocities of the arm runs whose mesh this one shares
-    (:func:`arm_mesh_groups`; MRF only)."""
+    ``method``: None, the run's own (:func:`rotation_method`: SRF for a pure rotation of a
+    surface with perforated plates, else MRF). ``shared_streams``: the nominal velocities of
+    the arm runs whose mesh this one shares (:func:`arm_mesh_groups`; MRF only)."""
+    if method is None:
+        method = rotation_method(run, has_porous_plates(stl_path))
     if method not in ROTATION_METHODS:
         raise ValueError(f"rotation method {method!r}: use one of {', '.join(ROTATION_METHODS)}")
     spec = RunSpec(**{**_spec_fields(template), "mesh_level": run.mesh_level})

@@ -59,6 +59,7 @@ from ._porous import surface_kinds
 from ._rotating import (
     ARM_FRAME,
     MRF_ZONES,
+    PLATE_AS_WALL,
     ROTATION_METHODS,
     fastest_point_velocity,
     frame_source_dict,
@@ -139,6 +140,7 @@ __all__ = [
     "wake_csv_text",
     "wake_survey",
     "write_wake_csv",
+    "PLATE_AS_WALL",
     "ROTATION_METHODS",
     "fastest_point_velocity",
     "write_mrf_case",

@@ -101,6 +101,9 @@ class CaseRecord(_Record):
     porous_zones: list[dict[str, Any]] | None = None
     porous_levels: dict[str, int] | None = None
     porous_cell_m: dict[str, float] | None = None
+    # an MRF or turning-mesh case with perforated plates: {"plates": [{zone, region,
+    # open_area_ratio}], "note": the sentence naming them solid (rovhydro.cfd.PLATE_AS_WALL)}
+    porous_as_walls: dict[str, Any] | None = None
     # a flat plate
     size_m: list[float] | None = None
     cells: list[int] | None = None

@@ -64,6 +64,8 @@ ZONE_CELLS = 2.0  # surface cells across the plate's thickness (at least one ful
 IN_PLANE_FACTOR = 10.0  # in-plane over normal inertial resistance (module docstring)
 POROUS_PREFIX = "porous"
 FV_OPTIONS = "system/fvOptions"
+VELOCITY = "U"  # the field a zone resists by default (a towed case's solved velocity)
+SRF_VELOCITY = "Urel"  # an SRF case's: the water's velocity relative to the turning body
 _SOLID = re.compile(r"^porous:(?P<region>[^:\s]+):(?P<index>\d+):beta=(?P<beta>[0-9.eE+-]+)$")
 
 
@@ -220,15 +222,22 @@ def _in_plane(normal: np.ndarray) -> np.ndarray:
 def fv_options(zones: list[dict], zone_thickness_m: dict[str, float]) -> dict:
     """``system/fvOptions`` entries: one ``explicitPorositySource`` (DarcyForchheimer, D = 0)
     per zone of ``zones`` (the case record's ``porous_zones``, :func:`porous_record`), its
-    local e1 the plate normal; ``zone_thickness_m``: t_zone per zone [m]."""
+    local e1 the plate normal; ``zone_thickness_m``: t_zone per zone [m].
+
+    A zone's ``velocity`` (default ``U``) names the field the resistance acts on: v1912's
+    ``explicitPorositySource::read`` takes ``UNames`` from its coefficients (default ``U``),
+    and the sink must act on the velocity of the water relative to the plate — in an SRF
+    case the solved ``Urel`` (:data:`SRF_VELOCITY`, ``rovhydro.cfd._rotating``)."""
     out = {}
     for z in zones:
         f_n, f_t = forchheimer_coefficients(z["resistance_k"], zone_thickness_m[z["zone"]])
         n = np.asarray(z["normal"], dtype=float)
+        velocity = z.get("velocity", VELOCITY)
         out[z["zone"]] = {
             "type": "explicitPorositySource",
             "active": True,
             "explicitPorositySourceCoeffs": {
+                **({} if velocity == VELOCITY else {"UNames": (velocity,)}),
                 "type": "DarcyForchheimer",
                 "selectionMode": "cellZone",
                 "cellZone": z["zone"],

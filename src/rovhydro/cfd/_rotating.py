@@ -240,10 +240,11 @@ def write_mrf_case(
             raise ValueError("shared_streams: give an (m, 3) array of non-zero velocities [m/s]")
         directions = -streams / speeds[:, None]  # freestream directions, as write_body_case
         sizing = nominal / np.linalg.norm(nominal) * float(np.max(speeds))
+    walls, fused = _walls_only(case, stl_path)
     record = write_body_case(
         case,
         replace(spec, velocity=_vector(sizing), solver=MRF_SOLVER),
-        _walls_only(case, stl_path),
+        walls,
         shared_directions=directions,
     )
     if zone is None:
@@ -298,19 +299,48 @@ def write_mrf_case(
         "origin_acceleration_m_s2": acceleration.tolist(),
         "frame_source_m_s2": source,
     }
+    if fused:
+        record["porous_as_walls"] = {"plates": fused, "note": plate_as_wall_note(fused, "MRF")}
     return write_record(case, record)
 
 
 ROTATING_WALLS = "surface-walls.stl"  # the surface of a rotating case, porous plates solid
+# what an MRF or turning-mesh run says of its perforated plates (the case record's
+# ``porous_as_walls``, the run's message, the campaign's forces.csv notes)
+PLATE_AS_WALL = "perforated plate treated as wall in rotating run"
 
 
-def _walls_only(case: Path, stl_path: str | Path) -> Path:
-    """The surface a rotating case meshes: its perforated plates as solid walls
-    (:func:`rovhydro.cfd._surface.porous_as_walls`: v1912's porosity would act on the
-    absolute velocity, not the velocity relative to the turning plate), in ``case``."""
+def _walls_only(case: Path, stl_path: str | Path) -> tuple[Path, list[dict]]:
+    """The surface an MRF or turning-mesh case meshes, in ``case``: its perforated plates as
+    solid walls (:func:`rovhydro.cfd._surface.porous_as_walls`), and the plates so fused
+    (zone, region, β; the case record's ``porous_as_walls``).
+
+    Both solve the absolute velocity U (MRF: simpleFoam with the Ω × U term in the zone; the
+    turning mesh: pimpleFoam, U in the fixed frame), and v1912's porosity has no frame
+    handling: ``porosityModel::addResistance`` sinks F·U of the matrix's own field
+    (``explicitPorositySource``: ``UEqn.psi()``), with no MRF correction, so a zone would
+    resist U instead of the velocity relative to the turning plate, U − Ω × r. An SRF case
+    solves that relative velocity and keeps the zones (:func:`write_srf_case`)."""
+    from ._audit import stl_solids
+    from ._porous import split_porous
     from ._surface import porous_as_walls
 
-    return porous_as_walls(stl_path, Path(case) / ROTATING_WALLS)
+    _, plates = split_porous(stl_solids(stl_path))
+    fused = [
+        {"zone": p.zone, "region": p.region, "open_area_ratio": p.open_area_ratio} for p in plates
+    ]
+    return porous_as_walls(stl_path, Path(case) / ROTATING_WALLS), fused
+
+
+def plate_as_wall_note(fused: list[dict], method: str) -> str:
+    """The sentence a run with perforated plates meshed as walls carries (the case record's
+    ``porous_as_walls["note"]``): :data:`PLATE_AS_WALL`, the plates and why."""
+    plates = ", ".join(f"{p['zone']} ({p['region']}, β = {p['open_area_ratio']:g})" for p in fused)
+    return (
+        f"{PLATE_AS_WALL}: {plates} meshed solid ({method} solves the absolute velocity; "
+        "v1912's porosity would resist it, not the velocity relative to the plate; a pure "
+        "rotation as an SRF case keeps the holes)"
+    )
 
 
 FRAME_SOURCE = "originAcceleration"
@@ -374,7 +404,8 @@ def write_rotating_mesh_case(
             spec.stopping, max_iterations=steps, tolerance=1e-12, window=max(2, steps // 4)
         ),
     )
-    record = write_body_case(case, run_spec, _walls_only(case, stl_path))
+    walls, fused = _walls_only(case, stl_path)
+    record = write_body_case(case, run_spec, walls)
     _set_velocity_fields(case, np.zeros(3))
     from foamlib import FoamFieldFile, FoamFile
 
@@ -415,6 +446,11 @@ def write_rotating_mesh_case(
         "time_step_s": dt,
         "revolutions": revolutions,
     }
+    if fused:
+        record["porous_as_walls"] = {
+            "plates": fused,
+            "note": plate_as_wall_note(fused, "the turning mesh"),
+        }
     return write_record(case, record)
 
 
@@ -500,6 +536,23 @@ def _srf_dictionaries(case: Path, centre: np.ndarray, omega: np.ndarray) -> None
     srf["rpmCoeffs"] = {"rpm": speed * 60.0 / (2.0 * math.pi)}
 
 
+def _porous_on_relative_velocity(case: Path, record: dict) -> None:
+    """Point an SRF case's porous zones at ``Urel``: SRFSimpleFoam solves the velocity
+    relative to the rotating frame, in which the body is at rest, and its ``UrelEqn`` takes
+    ``fvOptions(Urel)`` (v1912 ``SRFSimpleFoam/UrelEqn.H``), so the resistance sinks exactly
+    the water's velocity relative to the plate; the load objects already read ``U Urel``
+    (``porosityModel::force`` of that field). The runner rewrites ``fvOptions`` with the
+    meshed thickness from the same zone entries, ``velocity`` kept."""
+    zones = record.get("porous_zones")
+    if not zones:
+        return
+    from ._porous import SRF_VELOCITY, write_fv_options
+
+    for z in zones:
+        z["velocity"] = SRF_VELOCITY
+    write_fv_options(case, zones, {z["zone"]: float(z["thickness_m"]) for z in zones})
+
+
 def write_srf_case(
     case_dir: str | Path,
     spec: RunSpec,
@@ -520,9 +573,10 @@ def write_srf_case(
     vertices = body_vertices(stl_path)
     nominal = fastest_point_velocity(omega, centre, vertices)
     nominal_spec = replace(spec, velocity=_vector(nominal))
-    record = write_body_case(case, nominal_spec, _walls_only(case, stl_path))
+    record = write_body_case(case, nominal_spec, stl_path)  # perforated plates: porous zones
     _srf_velocity(case)
     _srf_dictionaries(case, centre, omega)
+    _porous_on_relative_velocity(case, record)
     record["kind"] = "srf"
     # the runner runs each step as `tool args` in the case (log.<tool>): a script for Python
     (case / SRF_INIT_SCRIPT).write_text(

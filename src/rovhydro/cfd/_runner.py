@@ -504,7 +504,7 @@ def run_case(
         result.mesh_audit = _audit(case, record, result.mesh)
         if result.mesh_audit is not None and result.mesh_audit["status"] != "ok":
             raise _Failure(RunStatus.MESH_LOST_GEOMETRY, result.mesh_audit["message"], log)
-        _porous_coefficients(case, record, result.mesh, log)
+        _porous_coefficients(case, record, result.mesh_audit)
         entry = None if reused is None or mesh_store is None else Path(mesh_store) / reused[0]
         if entry is not None and warm_start and n_procs == 1:
             result.warm_start_from = _warm_start(case, record, entry, env, deadline, poll_s)
@@ -636,28 +636,20 @@ def _audit(case: Path, record: CaseRecord, mesh: dict) -> dict | None:
     return audit
 
 
-def _porous_coefficients(case: Path, record: CaseRecord, mesh: dict, log: Path) -> None:
-    """Rewrite ``system/fvOptions`` with each porous zone's meshed thickness V_zone / A
-    (checkMesh's cellZone volume): f_n = K / t_zone (``rovhydro.cfd._porous``)."""
-    zones = record.porous_zones
-    if not zones:
+def _porous_coefficients(case: Path, record: CaseRecord, audit: dict | None) -> None:
+    """Rewrite ``system/fvOptions`` with each porous zone's meshed thickness t_zone, the
+    audit's ``zone_thickness_m`` (V_zone over the plate's area outside the walls): f_n =
+    K / t_zone (``rovhydro.cfd._porous``). The audit has already refused a zone with no cells
+    (``zone_verdict``: lost whatever the threshold)."""
+    if not record.porous_zones:
         return
     from ._porous import write_fv_options
 
-    measured = mesh.get("cell_zones", {})
-    thickness = {}
-    for z in zones:
-        volume = float(measured.get(z["zone"], {}).get("volume_m3", 0.0))
-        if volume <= 0:
-            raise _Failure(
-                RunStatus.MESH_LOST_GEOMETRY,
-                f"porous zone {z['zone']} ({z['region']}) has no cells: refine it with "
-                f"--refine-kind {z['region']}=LEVEL",
-                log,
-            )
-        # over the plate's area outside the walls (a record before it: the whole area)
-        thickness[z["zone"]] = volume / float(z.get("fluid_area_m2", z["area_m2"]))
-    write_fv_options(case, zones, thickness)
+    zones = (audit or {}).get("porous_zones", {})
+    thickness = {
+        z["zone"]: float(zones[z["zone"]]["zone_thickness_m"]) for z in record.porous_zones
+    }
+    write_fv_options(case, record.porous_zones, thickness)
 
 
 def _wall_faces(mesh: dict, record: CaseRecord) -> dict[str, int]:
