@@ -42,6 +42,12 @@ The drag of the plate is the porous force: every ``forces`` / ``forceCoeffs`` ob
 with porous zones has ``porosity true`` (v1912 ``forces::calcForcesMoment``: the force
 ``porosityModel::force`` returns on the zone's cells, reaction of the sink: along the flow),
 and ``force.dat`` gets the ``(porous_x porous_y porous_z)`` column, its total includes it.
+
+The resistance acts on the velocity of the water relative to the plate. A towed case solves
+it (``U``); an SRF case solves ``Urel`` in the frame turning with the body, and its zones name
+that field (``UNames (Urel)``, a zone entry's ``velocity``); MRF and turning-mesh cases solve
+the absolute velocity, which v1912's porosity would resist as it is, so they mesh the plates
+as walls (``rovhydro.cfd._rotating``).
 """
 
 from __future__ import annotations

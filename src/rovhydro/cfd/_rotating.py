@@ -36,7 +36,11 @@ V + Ω × (x − x_ref). Three ways to compute the steady load:
 - **SRF** (:func:`write_srf_case`, ``SRFSimpleFoam``): the whole domain turns about the
   centre c; every outer face holds the undisturbed flow ``Urel = −Ω × (x − c)``. The fixed
   outer boundary over-constrains the wake where it leaves the domain: 28 % too much drag on a
-  cube on a wide arm (docs/campaign.md). Kept as a comparison.
+  cube on a wide arm (docs/campaign.md). Kept as a comparison, and the case of a pure
+  rotation of a vehicle with perforated plates: SRF solves Urel, the velocity relative to the
+  body, so its porous zones resist the right velocity (:func:`_porous_on_relative_velocity`);
+  MRF and the turning mesh solve the absolute U and mesh the plates solid, saying so
+  (:data:`PLATE_AS_WALL`).
 - **rotating mesh** (:func:`write_rotating_mesh_case`, ``pimpleFoam`` with a ``solidBody``
   ``rotatingMotion`` of the whole mesh about the reference point): the unsteady reference of
   a pure rotation, time-averaged (bench/rotation.py); forces are in the fixed frame, so only
