@@ -17,8 +17,8 @@ from rovhydro.campaign import (
     run_id,
 )
 from rovhydro.campaign._cfd_adapter import run_message
-from rovhydro.campaign._rotation import has_porous_plates, rotation_method, write_rotating_case
-from rovhydro.cfd import PLATE_AS_WALL, Domain, RunSpec
+from rovhydro.campaign._rotation import rotation_method, write_rotating_case
+from rovhydro.cfd import PLATE_AS_WALL, Domain, RunSpec, has_porous_plates
 from rovhydro.cfd._surface import write_components_stl
 from rovhydro.geometry import Box, PerforatedPlate, Pose
 from rovhydro.spec import Fluid

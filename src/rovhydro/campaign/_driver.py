@@ -167,7 +167,7 @@ def plan_campaign(
 
         shared |= arm_mesh_groups(runs, computed, template.reference_point_m, surface.vertices)
     shared |= {i: shared[j] for i, j in pairs.items() if j in shared}  # a mirror: its source's
-    from ._rotation import has_porous_plates
+    from rovhydro.cfd import has_porous_plates
 
     porous = has_porous_plates(local_stl)  # a pure rotation is then an SRF case
     identities = [

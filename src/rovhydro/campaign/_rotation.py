@@ -6,8 +6,8 @@ A run at ν = (V, Ω) is written by :func:`rovhydro.cfd.write_mrf_case` (the def
 inside a stationary domain with the towing stream −V) or by
 :func:`rovhydro.cfd.write_srf_case` (the whole domain turning about the point where the
 vehicle's velocity vanishes, :meth:`CampaignRun.rotation_centre`): the method of a pure
-rotation of a vehicle with perforated plates (:func:`rotation_method`), else a comparison. docs/campaign.md compares
-them against the rotating-mesh reference (bench/rotation.py).
+rotation of a vehicle with perforated plates (:func:`rotation_method`), else a comparison.
+docs/campaign.md compares them against the rotating-mesh reference (bench/rotation.py).
 """
 
 from __future__ import annotations
@@ -17,19 +17,17 @@ from pathlib import Path
 
 import numpy as np
 
-from rovhydro.cfd import ROTATION_METHODS, RunSpec, write_mrf_case, write_srf_case
+from rovhydro.cfd import (
+    ROTATION_METHODS,
+    RunSpec,
+    has_porous_plates,
+    write_mrf_case,
+    write_srf_case,
+)
 
 from ._matrix import CampaignRun, vector3
 
 ROTATION_METHOD = "mrf"
-
-
-def has_porous_plates(stl_path: str | Path) -> bool:
-    """Whether a surface carries perforated plates meshed as porous zones (its
-    ``porous:…`` solids, :func:`rovhydro.cfd.surface_kinds`' regions beyond its walls)."""
-    from rovhydro.cfd import stl_solids
-
-    return any(name.startswith("porous:") for name in stl_solids(stl_path))
 
 
 def rotation_method(run: CampaignRun, porous: bool) -> str:

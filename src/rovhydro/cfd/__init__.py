@@ -120,7 +120,12 @@ from ._suboff import (
     suboff_spec,
     validation_context,
 )
-from ._surface import write_components_stl, write_suboff_stl, write_vehicle_stl
+from ._surface import (
+    has_porous_plates,
+    write_components_stl,
+    write_suboff_stl,
+    write_vehicle_stl,
+)
 from ._table import FORCE_TABLE_COLUMNS, force_table_csv, run_force_table
 from ._wedge import hull_wetted_area_m2, write_suboff_wedge_case
 
@@ -201,6 +206,7 @@ __all__ = [
     "validation_context",
     "write_suboff_stl",
     "surface_kinds",
+    "has_porous_plates",
     "POROUS_MIN_OPEN_AREA_RATIO",
     "write_suboff_wedge_case",
     "write_vehicle_stl",

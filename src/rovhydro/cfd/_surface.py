@@ -112,6 +112,15 @@ def write_suboff_stl(path: str | Path) -> Path:
     return _write_stl(build_surface([hull], segments=64), path)
 
 
+def has_porous_plates(stl_path: str | Path) -> bool:
+    """Whether the STL at ``stl_path`` carries perforated plates meshed as porous zones (its
+    ``porous:…`` solids, :func:`rovhydro.cfd._porous.parse_porous_solid`)."""
+    from ._audit import stl_solids
+    from ._porous import parse_porous_solid
+
+    return any(parse_porous_solid(name) is not None for name in stl_solids(stl_path))
+
+
 def porous_as_walls(stl_path: str | Path, out_path: str | Path) -> Path:
     """``stl_path`` with its porous plates (``solid porous:…``) fused into the walls as solid
     plates of their region, written to ``out_path``; ``stl_path`` itself when it has none.
