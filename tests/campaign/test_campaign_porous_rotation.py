@@ -94,3 +94,8 @@ def test_forces_csv_names_a_run_whose_plates_were_meshed_solid(tmp_path):
     assert len(table) == 2  # its forces are kept: those of solid plates, said so
     named = [n for n in table.notes if PLATE_AS_WALL in n]
     assert len(named) == 1 and named[0].startswith("arm0 ")
+    # and characterize's report warns of it
+    from rovhydro.characterize._report import report_warnings
+
+    warned = [w for w in report_warnings([], table) if PLATE_AS_WALL in w]
+    assert warned == [f"CFD run {named[0]}"]

@@ -630,10 +630,17 @@ def _uncertainty_rows(
 def report_warnings(geometry_warnings: list[str], forces: ForceTable) -> list[str]:
     """The report's warnings: the geometry stage's (``properties.json``'s ``warnings``), then
     every CFD run without forces (the ``not exported: …`` notes of
-    ``campaign.records_force_table``)."""
+    ``campaign.records_force_table``) and every rotating run whose perforated plates were
+    meshed solid (its note names ``rovhydro.cfd.PLATE_AS_WALL``)."""
+    from rovhydro.cfd import PLATE_AS_WALL
+
     warnings = list(geometry_warnings)
     if "cfd" in set(_sources(forces).tolist()):
-        warnings += [f"CFD run {n}" for n in forces.notes if n.startswith("not exported")]
+        warnings += [
+            f"CFD run {n}"
+            for n in forces.notes
+            if n.startswith("not exported") or PLATE_AS_WALL in n
+        ]
     return warnings
 
 
