@@ -5,9 +5,7 @@ from __future__ import annotations
 import shutil
 
 import pytest
-
-BOX_EXTENTS_M = (1.88, 1.13, 1.06)  # seed 001 Table 1
-BOX_FRONTAL_AREA_M2 = 1.1978  # B × H
+from cfd_box import BOX_EXTENTS_M
 
 
 @pytest.fixture(scope="session")

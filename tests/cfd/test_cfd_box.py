@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import typer
-from conftest import BOX_FRONTAL_AREA_M2
+from cfd_box import BOX_FRONTAL_AREA_M2
 from typer.testing import CliRunner
 
 from rovhydro.cfd import RunSpec, RunStatus, run_case, write_body_case

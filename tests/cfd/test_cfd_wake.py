@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import typer
-from conftest import BOX_EXTENTS_M
+from cfd_box import BOX_EXTENTS_M
 from typer.testing import CliRunner
 
 from rovhydro.cfd import WAKE_COLUMNS, read_wake_csv
