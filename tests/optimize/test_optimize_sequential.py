@@ -152,6 +152,18 @@ def test_journal_entries_of_another_objective_are_not_reused(tmp_path):
     assert same.n_reused == 6 and same.n_stale == 6 and again.calls == []
 
 
+def test_an_optimum_on_a_corner_of_the_bounds_is_not_evaluated_twice():
+    """A plane falling towards a corner of the bounds (as the ROV-1000 head drag towards
+    30°, 332 mm): the surrogate keeps proposing the corner, and every proposal within 0.1 %
+    of the ranges of a finished evaluation is a repeat, not a new (CFD) evaluation."""
+    plane = Counted(lambda p: 10.0 - p["a"] - 0.5 * p["b"])
+    result = minimize_sequential(plane, SQUARE, budget=12, seed=1)
+    assert result.best_params == pytest.approx({"a": 2.0, "b": 2.0}, abs=0.05)
+    u = np.array([SQUARE.to_unit(c) for c in plane.calls])
+    gaps = np.linalg.norm(u[:, None, :] - u[None, :, :], axis=-1)[np.triu_indices(len(u), 1)]
+    assert gaps.min() >= 1e-3, gaps.min()
+
+
 def test_journal_entries_outside_the_space_are_never_the_optimum(tmp_path):
     cheat = {"params": {"chamfer_deg": 27.5, "arc_mm": 290.0}, "value": 0.0, "phase": "initial"}
     (tmp_path / JOURNAL_NAME).write_text(json.dumps(cheat) + "\n")

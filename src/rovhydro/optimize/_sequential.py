@@ -30,7 +30,11 @@ from ._space import DesignSpace
 
 Objective = Callable[[dict[str, float]], float]
 INITIAL, SURROGATE = "initial", "surrogate"
-_DUPLICATE = 1e-6  # unit-cube distance below which a candidate repeats an evaluation
+# unit-cube distance below which a candidate repeats an evaluation: 0.1 % of each range (e.g.
+# 0.03° of a 0–30° chamfer, 0.3 mm of a 0–332 mm arc), finer than any geometry is built to.
+# At 1e-6 the ROV-1000 head study (2026-12-24) spent 2 of its 10 CFD evaluations on points
+# 4e-5 from its optimum on the bounds' corner (drag equal to 1e-5)
+_DUPLICATE = 1e-3
 _MAX_FEASIBILITY_CHECKS = 4096
 
 
