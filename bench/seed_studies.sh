@@ -8,9 +8,9 @@
 # seven (resumable: finished runs come from the store).
 # Lane a: the length sweep (seven scales), then height and breadth into the same folder (one
 # store, OUT/dims-length: scale 1.0 is one run), then the grid check at level 1 (scale 1.0),
-# then the ROV-1000 head optimization with the Fig. 24 wake planes (reduced budget within the
-# session: three Latin-hypercube points, BUDGET=12 for the verb's default; mesh level 1 with
-# members >= 1.5 cells, the skid at level 6 as the Table 10 grid check).
+# then the ROV-1000 head optimization with the Fig. 24 wake planes (ten evaluations: three
+# Latin-hypercube points, seven by expected improvement; BUDGET=12 for the verb's default; mesh
+# level 1 with members >= 1.5 cells, the skid at level 6 as the Table 10 grid check).
 # Lane b: breadth 0.7 (own store), Table 10 at 2 kn (level 2), its grid check at 2 kn on
 # level 1, Table 10 at 1, 2, 3 kn with the grid check's interval. The report and figures:
 #   python bench/seed_studies.py --out $OUT
@@ -35,7 +35,7 @@ case "$1" in
 a-rest)  # lane a after its height sweep (the session's restart point; b-rest has the grid check)
   run python3 bench/study_dimensions.py --out "$OUT/dims-length" --mesh 2 $Q --vary breadth --scales $BB --once
   run python3 -m rovhydro.cli optimize run examples/rov1000.toml --param param1=0:30 \
-      --param param2=0:0.332 --block-only --budget "${BUDGET:-3}" --n-initial "${BUDGET:-3}" --mesh 1 $Q $SKID1 \
+      --param param2=0:0.332 --block-only --budget "${BUDGET:-10}" --n-initial 3 --mesh 1 $Q $SKID1 \
       --max-buoyancy-loss 0.03 --wake-planes 0.25,0.5,1,2 --np 1 --no-progress --out "$OUT/optimize"
   ;;
 b-rest)  # lane b after Table 10
@@ -47,7 +47,7 @@ a)
   run python3 bench/study_dimensions.py --out "$OUT/dims-length" --mesh 2 $Q --vary breadth --scales $BB --once
   run python3 bench/study_dimensions.py --out "$OUT/dims-level1" --mesh 1 $Q --vary length --scales 1.0 --once
   run python3 -m rovhydro.cli optimize run examples/rov1000.toml --param param1=0:30 \
-      --param param2=0:0.332 --block-only --budget "${BUDGET:-3}" --n-initial "${BUDGET:-3}" --mesh 1 $Q $SKID1 \
+      --param param2=0:0.332 --block-only --budget "${BUDGET:-10}" --n-initial 3 --mesh 1 $Q $SKID1 \
       --max-buoyancy-loss 0.03 --wake-planes 0.25,0.5,1,2 --np 1 --no-progress --out "$OUT/optimize"
   ;;
 b)
