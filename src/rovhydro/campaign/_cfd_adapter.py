@@ -142,4 +142,6 @@ def run_task(task: RunTask) -> dict:
         # the stopping rule (issue 23 item 6): where it first held and what ended the solver
         "rule_held_at": result.rule_held_at,
         "stopped_by": result.stopped_by,
+        # the mesh audit's automatic refinement: the kinds raised, from / to level, ratios
+        "audit_refinement": result.audit_refinement,
     }

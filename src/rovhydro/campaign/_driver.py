@@ -14,7 +14,8 @@ Layout of a campaign folder ``DIR``::
 On start the driver skips finished runs (converged / not-converged; with ``retry_failed``
 also the other final statuses are rerun; a ``mesh-lost-geometry`` run whose stored audit
 passes the template's ``audit_min_ratio`` — a lower threshold given as an override — is
-rerun too), and for every other run kills its stale process
+rerun too, and so is one refused before the audit's automatic refinement existed when it is
+on), and for every other run kills its stale process
 group and whatever still works in its folder, wipes the folder and runs it again.
 """
 
@@ -195,15 +196,24 @@ class CampaignProgress:
 
 
 def _needs_run(
-    status: RunStatus, retry_failed: bool, audit: dict | None = None, threshold: float = 1.0
+    status: RunStatus,
+    retry_failed: bool,
+    audit: dict | None = None,
+    threshold: float = 1.0,
+    auto_refine: bool = False,
 ) -> bool:
     """Whether a stored run is run (again): not finished, or failed and ``retry_failed``, or
     refused by the mesh audit (``audit``, as stored) at a threshold above ``threshold``, the
-    one in force now, which accepts the same mesh."""
+    one in force now, which accepts the same mesh, or refused by an audit written before the
+    automatic refinement (no ``audit_refinement``) when ``auto_refine`` is on now (the same
+    id: ``RunSpec.auto_refine`` True is its default, absent from the identity)."""
     if status.has_forces:
         return False
-    if status is RunStatus.MESH_LOST_GEOMETRY and audit and audit_passes(audit, threshold):
-        return True
+    if status is RunStatus.MESH_LOST_GEOMETRY and audit:
+        if audit_passes(audit, threshold):
+            return True
+        if auto_refine and "audit_refinement" not in audit:
+            return True
     return not status.is_final or retry_failed
 
 
@@ -249,6 +259,7 @@ def run_campaign(
                     retry_failed,
                     _stored_audit(store, p.id, stored[p.id].status),
                     threshold,
+                    plan.template.auto_refine,
                 )
             ]
             todo = _mesh_order(todo)

@@ -126,20 +126,31 @@ def export_campaign(
             }
             Path(parts).parent.mkdir(parents=True, exist_ok=True)
             write_atomic(parts, json.dumps(by_part, indent=1) + "\n")
+        refined = {
+            r.id: steps
+            for r in records
+            if grid_study and r.has_forces
+            if (steps := (store.result_of(r.id) or {}).get("audit_refinement"))
+        }
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     if grid_study:
-        text = grid_study_solutions(records, quantity)
+        text = grid_study_solutions(records, quantity, refined)
     else:
         text = force_table_text(records_force_table(records, EXPORT_NOTE))
     write_atomic(out, text)
     return out
 
 
-def grid_study_solutions(records: Sequence[RunRecord], quantity: str) -> str:
+def grid_study_solutions(
+    records: Sequence[RunRecord], quantity: str, refined: dict[str, list[dict]] | None = None
+) -> str:
     """SOLUTIONS.csv text (``grid,value,h``) of the grid-study runs; grid 1 is the finest.
 
     ``h`` is the background cell size relative to the finest level (ratio √2 per level).
+    ``refined``: run id → its ``audit_refinement`` (the kinds the mesh audit raised): such a
+    grid is named in a comment line, as its refinement ratio at those kinds is not the
+    study's (the values are kept: the audit refused the mesh as written).
     """
     if quantity not in QUANTITIES:
         raise ValueError(f"--quantity {quantity!r}: use one of {', '.join(QUANTITIES)}")
@@ -168,6 +179,13 @@ def grid_study_solutions(records: Sequence[RunRecord], quantity: str) -> str:
         f"# grid {i}: run {r.id}, mesh level {r.mesh_level}, {r.cells} cells, "
         f"{quantity}_std {r.forces_std[k]}"
         for i, r in enumerate(usable, start=1)
+    ]
+    lines += [
+        f"# grid {i}: kind levels raised by the mesh audit: "
+        + ", ".join(f"{s['kind']} {s['from_level']} → {s['to_level']}" for s in steps)
+        + " (not the study's refinement ratio at those kinds)"
+        for i, r in enumerate(usable, start=1)
+        if (steps := (refined or {}).get(r.id))
     ]
     lines.append("grid,value,h")
     lines += [

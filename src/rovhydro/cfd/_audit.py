@@ -36,6 +36,16 @@ The result, written as ``mesh_audit.json`` beside the case record::
                              "surface_level", "surface_cell_m", "lost", "inflated"}},
      "thinnest_member_cells", "thinnest_member_kind", "threshold", "max_ratio",
      "accepted", "advice": [{"option", "value", "setting", "why"}], "status", "message"}
+
+and, added by the runner: ``cells``, ``surface_levels`` (the levels meshed), and its automatic
+refinement of a refused mesh (``RunSpec.auto_refine``, :func:`auto_refine_levels`)::
+
+    "audit_refinement": [{"kind", "from_level", "to_level", "ratios_before", "ratios_after",
+                          "verdict_before", "verdict_after"}],
+    "audit_refinement_stopped": null | "why a refused mesh was not refined (further)"
+
+``ratios_*``: meshed / STL ``area``, ``x``, ``y``, ``z`` and ``added_x`` … (the kind's
+silhouette outside the body's); ``verdict_*``: ``ok``, ``lost x``, ``inflated z``.
 """
 
 from __future__ import annotations
@@ -61,6 +71,15 @@ AUDIT_OPTIONS = {
     "audit_min_ratio": "--audit-min-ratio",
 }
 ADVISED_MEMBER_CELLS = 2.0  # a refined kind's thinnest member: at least this many cells
+# the automatic refinement of a refused mesh (RunSpec.auto_refine; rovhydro.cfd._runner): at
+# most this many snappy levels above the written one on a kind, one a meshing, so at most
+# this many more meshings of a run. Each level halves the kind's surface cell (about 4× its
+# surface faces): one level was what ROV-1000's quick needed by hand (the 100 × 120 mm skid at
+# 87 % of its x silhouette, passed with --refine-kind skid=5 at mesh level 2), two cover a kind
+# one cell short at a coarse grid level (skid=6 at level 1); a kind still refused after two
+# levels is lost by more than a resolution (a gap, a thin plate) and the user decides
+AUTO_REFINE_LEVELS = 2
+AUTO_REFINE_MAX_LEVEL = MAX_SURFACE_LEVEL  # as member-aware refinement; finer: --refine-kind
 
 _AXES = {"x": (1, 2), "y": (0, 2), "z": (0, 1)}  # projected coordinates seen along an axis
 # the thinnest member of a kind: this area-weighted percentile of the local wall thickness
@@ -428,6 +447,40 @@ def audit_advice(
     return advice
 
 
+def auto_refine_levels(
+    audit: dict, refine_kind: dict[str, int] | None, written: dict[str, int]
+) -> tuple[dict[str, int], str | None]:
+    """The automatic refinement of a refused audit: ``({kind: new level}, None)`` raising
+    every flagged kind one snappy level, or ``({}, why not)`` when one of them cannot be
+    raised — a kind set by hand (``refine_kind``: its level is the user's), a kind already
+    :data:`AUTO_REFINE_LEVELS` above its ``written`` level (the case as written) or at
+    :data:`AUTO_REFINE_MAX_LEVEL` — or a porous zone is flagged (not refined automatically:
+    its level is already chosen from the plate's thickness, ``porous_levels``): the run is
+    refused as it stands, since a kind left as it is would refuse it again."""
+    refine_kind = dict(refine_kind or {})
+    zones = [
+        z
+        for z, e in (audit.get("porous_zones") or {}).items()
+        if e.get("lost") or e.get("inflated")
+    ]
+    if zones:
+        return {}, f"porous zone {', '.join(zones)} is not refined automatically"
+    raised: dict[str, int] = {}
+    for kind, e in audit.get("kinds", {}).items():
+        if not (e.get("lost") or e.get("inflated")):
+            continue
+        level = int(e.get("surface_level", _SURFACE_LEVEL))
+        if kind in refine_kind:
+            option = AUDIT_OPTIONS["refine_kind"]
+            return {}, f"{kind} is at the level set by {option} {kind}={refine_kind[kind]}"
+        if level >= written.get(kind, level) + AUTO_REFINE_LEVELS:
+            return {}, f"{kind} is {AUTO_REFINE_LEVELS} levels above its written level already"
+        if level >= AUTO_REFINE_MAX_LEVEL:
+            return {}, f"{kind} is at snappy level {level}, the finest the refinement takes"
+        raised[kind] = level + 1
+    return raised, None if raised else "no kind flagged"
+
+
 def audit_mesh(
     case_dir: str | Path,
     stl_path: str | Path | None,
@@ -663,4 +716,11 @@ def audit_summary(audit: dict) -> str:
             f"{1000 * e['zone_thickness_m']:.1f} mm thick for {1000 * e['thickness_m']:.1f} mm"
             + (f"  [{'; '.join(marks)}]" if marks else "")
         )
+    for step in audit.get("audit_refinement") or []:
+        lines.append(
+            f"  refined automatically: {step['kind']} snappy level {step['from_level']} → "
+            f"{step['to_level']} ({step['verdict_before']} → {step['verdict_after']})"
+        )
+    if audit.get("audit_refinement_stopped"):
+        lines.append(f"  not refined further: {audit['audit_refinement_stopped']}")
     return "\n".join(lines)

@@ -29,7 +29,7 @@ from rovhydro.spec import vector3
 from ._case_record import CASE_RECORD, CaseRecord
 from ._dicts import control_dict, write_decompose, write_fields, write_models, write_numerics
 from ._foamdict import quoted, write_foam
-from ._spec import MAX_SURFACE_LEVEL, REFINEMENT_RATIO, SURFACE_LEVEL, RunSpec
+from ._spec import MAX_SURFACE_LEVEL, REFINEMENT_RATIO, SURFACE_LEVEL, RunSpec, layer_count
 from ._wall import first_cell_height_m
 
 # Background cell of mesh level 1 as a fraction of the body's largest extent: 0.5 m for the
@@ -373,14 +373,17 @@ def _porous_snappy(plates: list, levels: dict[str, int]) -> tuple[dict, dict, di
 
 def _snappy(
     plan: MeshPlan,
-    spec: RunSpec,
+    layers: tuple[int | None, float],
     first_cell: float,
     levels: dict[str, int],
     plates: list | None = None,
     plate_levels: dict[str, int] | None = None,
     walls: bool = True,
 ) -> dict:
+    """The snappyHexMeshDict entries; ``layers``: the spec's (``n_layers``,
+    ``layer_expansion``)."""
     plates = plates or []
+    n_given, expansion = layers
     p_geometry, p_surfaces, p_regions, p_features = _porous_snappy(plates, plate_levels or {})
     near = 0.25 * (plan.mesh_length_m or plan.flow_length_m)
     regions = {
@@ -392,7 +395,9 @@ def _snappy(
     }
     if regions:
         body["regions"] = regions
-    n_layers = spec.layer_count(first_cell, plan.background_cell_m / 2**SURFACE_LEVEL)
+    n_layers = layer_count(
+        n_given, expansion, first_cell, plan.background_cell_m / 2**SURFACE_LEVEL
+    )
     return {
         "castellatedMesh": True,
         "snap": True,
@@ -464,7 +469,7 @@ def _snappy(
             "relativeSizes": False,
             "layers": {'"body.*"': {"nSurfaceLayers": max(n_layers, 1)}},
             "firstLayerThickness": first_cell,
-            "expansionRatio": spec.layer_expansion,
+            "expansionRatio": expansion,
             "minThickness": 0.1 * first_cell,
             "nGrow": 0,
             "featureAngle": 130,
@@ -535,6 +540,92 @@ def _write_solids(solids: dict[str, np.ndarray], path: Path) -> None:
     """Several STL solids (kind → triangles (n, 3, 3) [m]) in one ASCII STL ``path``."""
     text = "".join(_solid_text(tris, kind) for kind, tris in solids.items())
     path.write_text(text, encoding="utf-8")
+
+
+def _write_snappy(
+    case: Path,
+    plan: MeshPlan,
+    layers: tuple[int | None, float],
+    first_cell: float,
+    solids: dict[str, np.ndarray],
+    plates: list,
+    levels: dict[str, int],
+    plate_levels: dict[str, int],
+) -> None:
+    """``surfaceFeatureExtractDict``, ``snappyHexMeshDict`` and the region surfaces of the
+    kinds refined beyond the body's level (the surfaces ``body.stl``, the plates' and the
+    junctions' already in ``constant/triSurface``)."""
+    # a region refined beyond the body's level gets its own feature file at its level: the
+    # castellation finds a member thinner than a background cell only from its feature edges
+    extract = {"body.stl": _FEATURES} if solids else {}
+    extract |= {f"{p.zone}.stl": _FEATURES for p in plates}
+    if plates:
+        extract[f"{JUNCTIONS}.stl"] = _FEATURES
+    for kind, level in levels.items():
+        if level != SURFACE_LEVEL:
+            _write_solid(solids[kind], kind, case / "constant" / "triSurface" / _region_file(kind))
+            extract[f"{_region_file(kind)}.stl"] = _FEATURES
+    write_foam(case / "system" / "surfaceFeatureExtractDict", extract)
+    write_foam(
+        case / "system" / "snappyHexMeshDict",
+        _snappy(plan, layers, first_cell, levels, plates, plate_levels, walls=bool(solids)),
+    )
+
+
+def raise_surface_levels(case_dir: str | Path, raised: dict[str, int]) -> dict:
+    """Mesh the wall kinds of ``raised`` at their new snappy levels: the written body case's
+    meshing dictionaries (``snappyHexMeshDict``, ``surfaceFeatureExtractDict``, a new kind's
+    region surface) and its record's ``surface_levels`` and ``surface_cell_m``, as
+    :func:`write_body_case` writes them at those levels (so :func:`rovhydro.cfd.mesh_key` of
+    the case is that of a case written with ``--refine-kind`` at them). The mesh audit's
+    automatic refinement (``rovhydro.cfd._runner``). Returns the record written.
+
+    Refused (ValueError naming the kind) for a kind the case's walls do not have or a level
+    outside 0…``MAX_REFINE_LEVEL``; FileNotFoundError when the surface the case
+    was written from (the record's ``stl``) is gone.
+    """
+    from ._audit import stl_solids
+    from ._porous import split_porous
+    from ._spec import MAX_REFINE_LEVEL
+
+    case = Path(case_dir)
+    record = json_record(case)
+    levels = dict(record["surface_levels"] or {})
+    for kind, level in raised.items():
+        if kind not in levels:
+            raise ValueError(
+                f"raise_surface_levels {kind}: the case has no wall kind {kind}; its kinds are "
+                f"{', '.join(sorted(levels)) or '(none)'}"
+            )
+        if not 0 <= int(level) <= MAX_REFINE_LEVEL:
+            raise ValueError(
+                f"raise_surface_levels {kind}={level}: give a snappy level 0…{MAX_REFINE_LEVEL}"
+            )
+    stl = Path(record["stl"])
+    if not stl.is_file():
+        raise FileNotFoundError(f"{stl}: the surface the case {case} was written from is gone")
+    solids, plates = split_porous(stl_solids(stl))
+    levels |= {k: int(v) for k, v in raised.items()}
+    plan = MeshPlan(**record["mesh"])
+    spec = record["spec"]
+    layers = (spec.get("n_layers"), float(spec.get("layer_expansion", 1.3)))
+    plate_levels = dict(record.get("porous_levels") or {})
+    _write_snappy(
+        case, plan, layers, record["first_cell_height_m"], solids, plates, levels, plate_levels
+    )
+    record["surface_levels"] = levels
+    record["surface_cell_m"] = {k: plan.background_cell_m / 2**v for k, v in levels.items()}
+    return write_record(case, record)
+
+
+def json_record(case: Path) -> dict:
+    """The case's ``rovhydro-case.json`` as written (its keys checked by its record first)."""
+    import json
+
+    from ._case_record import read_case_record
+
+    read_case_record(case)
+    return json.loads((case / CASE_RECORD).read_text(encoding="utf-8"))
 
 
 def write_body_case(
@@ -612,24 +703,12 @@ def write_body_case(
     for p in plates:
         _write_solid(p.triangles, p.zone, surfaces / p.zone)
     write_foam(case / "system" / "blockMeshDict", _block_mesh(plan))
-    # a region refined beyond the body's level gets its own feature file at its level: the
-    # castellation finds a member thinner than a background cell only from its feature edges
-    extract = {"body.stl": _FEATURES} if solids else {}
-    extract |= {f"{p.zone}.stl": _FEATURES for p in plates}
     if plates:
         from ._surface import porous_as_walls
 
         porous_as_walls(stl, surfaces / f"{JUNCTIONS}.stl")
-        extract[f"{JUNCTIONS}.stl"] = _FEATURES
-    for kind, level in levels.items():
-        if level != SURFACE_LEVEL:
-            _write_solid(solids[kind], kind, case / "constant" / "triSurface" / _region_file(kind))
-            extract[f"{_region_file(kind)}.stl"] = _FEATURES
-    write_foam(case / "system" / "surfaceFeatureExtractDict", extract)
-    write_foam(
-        case / "system" / "snappyHexMeshDict",
-        _snappy(plan, spec, first_cell, levels, plates, plate_levels, walls=bool(solids)),
-    )
+    layers = (spec.n_layers, spec.layer_expansion)
+    _write_snappy(case, plan, layers, first_cell, solids, plates, levels, plate_levels)
     if plates:  # the real thickness until the runner measures the meshed zones
         zones = porous_record(plates, every)
         write_fv_options(case, zones, {p.zone: p.thickness_m for p in plates})

@@ -87,6 +87,10 @@ class RunResult:
     # (the runner's stopAt writeNow) or STOPPED_AT_END (its iteration limit)
     rule_held_at: int | None = None
     stopped_by: str | None = None
+    # the mesh audit's automatic refinement (RunSpec.auto_refine): one entry per kind raised,
+    # {"kind", "from_level", "to_level", "ratios_before", "ratios_after", "verdict_before",
+    # "verdict_after"} (docs/cfd.md "Automatic refinement"); [] when none was needed
+    audit_refinement: list[dict] = field(default_factory=list)
 
     @property
     def cells(self) -> int | None:
@@ -108,6 +112,7 @@ class RunResult:
             "forces_by_part": self.forces_by_part,
             "rule_held_at": self.rule_held_at,
             "stopped_by": self.stopped_by,
+            "audit_refinement": self.audit_refinement,
         }
 
 
@@ -332,6 +337,12 @@ def mesh_key(case_dir: str | Path) -> str:
     return digest.hexdigest()[:16]
 
 
+def _log_store(case: Path, line: str) -> None:
+    """A line of ``log.meshStore`` (appended: an automatic refinement meshes again)."""
+    with (case / "log.meshStore").open("a", encoding="utf-8") as log:
+        log.write(line + "\n")
+
+
 def _mesh_with_store(
     case: Path, record: CaseRecord, store: Path, env: dict, deadline: float, poll_s: float
 ) -> tuple[str, bool]:
@@ -344,7 +355,7 @@ def _mesh_with_store(
         if (entry / "polyMesh").is_dir():
             shutil.rmtree(case / "constant" / "polyMesh", ignore_errors=True)
             shutil.copytree(entry / "polyMesh", case / "constant" / "polyMesh")
-            (case / "log.meshStore").write_text(f"mesh {key} copied from {entry}\n")
+            _log_store(case, f"mesh {key} copied from {entry}")
             return key, True
         _mesh(case, record, env, deadline, poll_s)
         staging = store / f"{key}.partial-{os.getpid()}"
@@ -356,7 +367,7 @@ def _mesh_with_store(
             staging.rename(entry)  # complete entries only: a killed run leaves a partial one
         except OSError:  # another host made the same mesh meanwhile (no shared lock there)
             shutil.rmtree(staging, ignore_errors=True)
-        (case / "log.meshStore").write_text(f"mesh {key} made here and stored in {entry}\n")
+        _log_store(case, f"mesh {key} made here and stored in {entry}")
         return key, False
 
 
@@ -466,6 +477,7 @@ def run_case(
     mesh_store: str | Path | None = None,
     warm_start: bool = True,
     stop_in_solver: bool = True,
+    solve: bool = True,
 ) -> RunResult:
     """Mesh and solve the case in ``case_dir`` (written by a ``write_*_case`` function).
 
@@ -474,7 +486,12 @@ def run_case(
     one rank): start from the nearest finished solution on the same mesh.
     ``stop_in_solver``: the solver stops itself when the stopping rule holds (False: the path
     before it, a ``stopAt writeNow`` request once the runner sees the rule hold — kept to
-    measure the overshoot against).
+    measure the overshoot against). ``solve`` False: stop after the mesh, its audit and the
+    audit's automatic refinement (status ``meshing`` when the mesh passed; check a mesh's
+    settings without the solve).
+
+    A snapped body case the mesh audit refuses is refined and meshed again
+    (:func:`_mesh_audited`) unless its spec has ``auto_refine`` False.
 
     Returns a :class:`RunResult` whatever happens: its ``status`` is one of
     :class:`RunStatus` and failures keep the log tail of the tool that failed.
@@ -490,21 +507,13 @@ def run_case(
     env = openfoam_environment()
     try:
         start = time.monotonic()
-        if mesh_store is None:
-            _mesh(case, record, env, deadline, poll_s)
-            reused = None
-        else:
-            reused = _mesh_with_store(case, record, Path(mesh_store), env, deadline, poll_s)
-        _code, log = _tool(case, ["checkMesh"], "checkMesh", env, deadline, poll_s)
-        result.mesh = parse_check_mesh(log.read_text(encoding="utf-8", errors="replace"))
-        if reused is not None:
-            result.mesh["store_key"], result.mesh["reused"] = reused
+        store = None if mesh_store is None else Path(mesh_store)
+        record, reused, log = _mesh_audited(case, record, store, env, deadline, poll_s, result)
         result.timings_s["meshing"] = time.monotonic() - start
-        _check_mesh_usable(result.mesh, record, log)
-        result.mesh_audit = _audit(case, record, result.mesh)
-        if result.mesh_audit is not None and result.mesh_audit["status"] != "ok":
-            raise _Failure(RunStatus.MESH_LOST_GEOMETRY, result.mesh_audit["message"], log)
         _porous_coefficients(case, record, result.mesh, log)
+        if not solve:
+            result.message = "meshed, not solved" + _refinement_note(result.audit_refinement)
+            return result
         entry = None if reused is None or mesh_store is None else Path(mesh_store) / reused[0]
         if entry is not None and warm_start and n_procs == 1:
             result.warm_start_from = _warm_start(case, record, entry, env, deadline, poll_s)
@@ -595,6 +604,7 @@ def run_case(
             )
         if result.warm_start_from is not None:
             result.message += f"; started from the solution of {result.warm_start_from}"
+        result.message += _refinement_note(result.audit_refinement)
         result.log_tail = log_tail(log, 10)
     except _Failure as failure:
         result.status, result.message, result.log_tail = (
@@ -605,8 +615,139 @@ def run_case(
     return result
 
 
+def _mesh_checked(
+    case: Path, record: CaseRecord, store: Path | None, env: dict, deadline: float, poll_s: float
+) -> tuple[dict, tuple[str, bool] | None, Path]:
+    """Mesh the case (or copy its mesh from ``store``) and check it: (checkMesh's counts,
+    (store key, reused) or None, the checkMesh log)."""
+    if store is None:
+        _mesh(case, record, env, deadline, poll_s)
+        reused = None
+    else:
+        reused = _mesh_with_store(case, record, store, env, deadline, poll_s)
+    _code, log = _tool(case, ["checkMesh"], "checkMesh", env, deadline, poll_s)
+    mesh = parse_check_mesh(log.read_text(encoding="utf-8", errors="replace"))
+    if reused is not None:
+        mesh["store_key"], mesh["reused"] = reused
+    _check_mesh_usable(mesh, record, log)
+    return mesh, reused, log
+
+
+def _mesh_audited(
+    case: Path,
+    record: CaseRecord,
+    store: Path | None,
+    env: dict,
+    deadline: float,
+    poll_s: float,
+    result: RunResult,
+) -> tuple[CaseRecord, tuple[str, bool] | None, Path]:
+    """Mesh, check and audit the case; a mesh the audit refuses is refined automatically.
+
+    While the audit refuses a snapped body case and ``rovhydro.cfd.auto_refine_levels`` gives
+    kinds to raise (every flagged kind one snappy level, none set by ``--refine-kind``, at most
+    ``AUTO_REFINE_LEVELS`` above the level written), the case's meshing dictionaries and
+    record are rewritten at the raised levels (``raise_surface_levels``) and it is meshed and
+    audited again; else ``mesh-lost-geometry`` with the audit's message. Each raise is an
+    entry of ``result.audit_refinement`` (and of ``mesh_audit.json``'s). With a mesh store
+    every mesh is stored under the key of the dictionaries that made it (:func:`mesh_key`): a
+    refused first mesh under the first key, the refined one under its own, so a run of the
+    same case later copies both instead of meshing, and warm starts are looked for among the
+    solutions on the final mesh only. A uniform bluff-body mesh (``cells_across``) and a spec
+    with ``auto_refine`` False are not refined. Returns (the final record, the final mesh's
+    (key, reused), its checkMesh log)."""
+    from ._audit import auto_refine_levels, write_audit
+    from ._case import raise_surface_levels
+
+    written = dict(record.surface_levels or {})
+    auto = bool(record.spec.get("auto_refine", True)) and record.cells_across_requested is None
+    steps = result.audit_refinement
+    while True:
+        result.mesh, reused, log = _mesh_checked(case, record, store, env, deadline, poll_s)
+        audit = result.mesh_audit = _audit(case, record, result.mesh)
+        if audit is None:
+            return record, reused, log
+        for step in steps:  # the kinds raised last as the new mesh has them
+            if step["ratios_after"] is None:
+                entry = audit["kinds"][step["kind"]]
+                step["ratios_after"], step["verdict_after"] = _ratios(entry), _verdict(entry)
+        audit["audit_refinement"] = steps
+        if audit["status"] == "ok":
+            write_audit(case, audit)
+            return record, reused, log
+        if not auto:
+            write_audit(case, audit)
+            raise _Failure(RunStatus.MESH_LOST_GEOMETRY, audit["message"], log)
+        raised, why = auto_refine_levels(audit, record.spec.get("refine_kind"), written)
+        if not raised:
+            audit["audit_refinement_stopped"] = why
+            write_audit(case, audit)
+            further = "further" if steps else "automatically"
+            message = audit["message"] + _refinement_note(steps) + f"; not refined {further}: {why}"
+            raise _Failure(RunStatus.MESH_LOST_GEOMETRY, message, log)
+        for kind, level in raised.items():
+            entry = audit["kinds"][kind]
+            steps.append(
+                {
+                    "kind": kind,
+                    "from_level": int(entry["surface_level"]),
+                    "to_level": level,
+                    "ratios_before": _ratios(entry),
+                    "verdict_before": _verdict(entry),
+                    "ratios_after": None,
+                    "verdict_after": None,
+                }
+            )
+        try:
+            raise_surface_levels(case, raised)
+        except (OSError, ValueError) as err:  # the case cannot be rewritten: refused as is
+            message = audit["message"] + f"; not refined automatically: {err}"
+            raise _Failure(RunStatus.MESH_LOST_GEOMETRY, message, log) from err
+        record = read_case_record(case)
+        shutil.rmtree(case / "constant" / "polyMesh", ignore_errors=True)  # no cell zone left
+
+
+def _ratios(entry: dict) -> dict[str, float]:
+    """A kind's ratios of an audit, as an automatic refinement records them: meshed / STL of
+    its area and silhouettes (``area``, ``x``, ``y``, ``z``) and, per silhouette, the part
+    outside the body's (``added_x`` …, what inflation is judged by)."""
+    added = entry.get("added_ratio") or {}
+    return {
+        "area": entry["area_ratio"],
+        **entry["frontal_ratio"],
+        **{f"added_{axis}": value for axis, value in added.items()},
+    }
+
+
+def _verdict(entry: dict) -> str:
+    """``ok``, ``lost x, y``, ``inflated z`` or both, of a kind's audit entry."""
+    parts = [f"lost {', '.join(entry['lost'])}"] if entry.get("lost") else []
+    parts += [f"inflated {', '.join(entry['inflated'])}"] if entry.get("inflated") else []
+    return "; ".join(parts) or "ok"
+
+
+def _refinement_note(steps: list[dict]) -> str:
+    """``; the mesh audit refined skid from snappy level 4 to 5 (lost x → ok)`` of a run's
+    automatic refinement ("" when there was none): a kind raised twice, from the first level
+    to the last."""
+    if not steps:
+        return ""
+    first: dict[str, dict] = {}
+    last: dict[str, dict] = {}
+    for step in steps:
+        first.setdefault(step["kind"], step)
+        last[step["kind"]] = step
+    parts = [
+        f"{kind} from snappy level {first[kind]['from_level']} to {last[kind]['to_level']} "
+        f"({first[kind]['verdict_before']} → {last[kind]['verdict_after'] or 'not meshed'})"
+        for kind in first
+    ]
+    return "; the mesh audit refined " + ", ".join(parts) + " (off: --no-auto-refine)"
+
+
 def _audit(case: Path, record: CaseRecord, mesh: dict) -> dict | None:
-    """The mesh audit of a snapped body case (``mesh_audit.json``); None for other cases."""
+    """The mesh audit of a snapped body case (written as ``mesh_audit.json``, its automatic
+    refinement empty: ``_mesh_audited`` writes it again with it); None for other cases."""
     if record.surface_cell_m is None or (record.audit_stl is None and not record.porous_zones):
         return None
     stl = record.audit_stl
@@ -632,6 +773,8 @@ def _audit(case: Path, record: CaseRecord, mesh: dict) -> dict | None:
     )
     audit["cells"] = mesh.get("cells")
     audit["surface_levels"] = record.surface_levels
+    audit["audit_refinement"] = []
+    audit["audit_refinement_stopped"] = None
     write_audit(case, audit)
     return audit
 

@@ -184,6 +184,10 @@ class RunSpec:
     audit_min_ratio : the mesh audit's threshold [-]: each kind keeps at least this fraction
         of its STL area and silhouettes and inflates none beyond 1 / ratio (0: accept every
         mesh). Not part of a campaign run's identity: the mesh does not depend on it.
+    auto_refine : when the audit refuses a snapped mesh, raise the snappy level of each kind
+        it flags by one and mesh again, at most ``AUTO_REFINE_LEVELS`` times
+        (``rovhydro.cfd._runner``); a kind of ``refine_kind`` is never raised. False
+        (``--no-auto-refine``): refused at the levels written.
     """
 
     velocity: tuple[float, float, float]
@@ -204,6 +208,7 @@ class RunSpec:
     background_extent_m: float | None = None
     refine_kind: tuple[tuple[str, int], ...] = ()
     audit_min_ratio: float = AUDIT_MIN_RATIO
+    auto_refine: bool = True
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "refine_kind", refine_kind_pairs(self.refine_kind))
@@ -319,12 +324,7 @@ class RunSpec:
 
     def layer_count(self, first_cell_m: float, surface_cell_m: float) -> int:
         """Prism layers: ``n_layers``, or enough for the last layer to reach half the cell."""
-        if self.n_layers is not None:
-            return self.n_layers
-        ratio = 0.5 * surface_cell_m / first_cell_m
-        if ratio <= 1.0:
-            return 1
-        return min(MAX_LAYERS, 1 + math.ceil(math.log(ratio) / math.log(self.layer_expansion)))
+        return layer_count(self.n_layers, self.layer_expansion, first_cell_m, surface_cell_m)
 
     def with_mesh_level(self, level: int | str) -> RunSpec:
         return replace(self, mesh_level=mesh_level(level))
@@ -342,6 +342,8 @@ class RunSpec:
             data.pop("refine_kind")
         if self.audit_min_ratio == AUDIT_MIN_RATIO:  # the default: as earlier records
             data.pop("audit_min_ratio")
+        if self.auto_refine:  # the default: the ids of earlier runs stay the same
+            data.pop("auto_refine")
         data["fluid"] = self.fluid.as_dict()
         data["wall_treatment"] = self.wall_treatment.value
         data["freestream"] = self.freestream.tolist()
@@ -350,6 +352,19 @@ class RunSpec:
         data["aoa_deg"] = self.aoa_deg
         data["target_y_plus"] = self.target_y_plus
         return data
+
+
+def layer_count(
+    n_layers: int | None, expansion: float, first_cell_m: float, surface_cell_m: float
+) -> int:
+    """Prism layers: ``n_layers``, or enough for the last layer, growing from ``first_cell_m``
+    at ``expansion``, to reach half the surface cell (at most :data:`MAX_LAYERS`)."""
+    if n_layers is not None:
+        return n_layers
+    ratio = 0.5 * surface_cell_m / first_cell_m
+    if ratio <= 1.0:
+        return 1
+    return min(MAX_LAYERS, 1 + math.ceil(math.log(ratio) / math.log(expansion)))
 
 
 def refine_kind_pairs(
@@ -400,11 +415,14 @@ def _check_speed(speed: float) -> None:
 
 
 def mesh_settings(
-    member_cells: float | None, refine_kind: Iterable[str] | None, audit_min_ratio: float | None
+    member_cells: float | None,
+    refine_kind: Iterable[str] | None,
+    audit_min_ratio: float | None,
+    auto_refine: bool | None = None,
 ) -> dict[str, Any]:
     """The ``RunSpec`` fields of the mesh options that were given (``--member-cells``,
-    ``--refine-kind KIND=LEVEL`` parsed by :func:`refine_kind_pairs`, ``--audit-min-ratio``;
-    an option left out keeps the verb's default)."""
+    ``--refine-kind KIND=LEVEL`` parsed by :func:`refine_kind_pairs`, ``--audit-min-ratio``,
+    ``--no-auto-refine``: ``auto_refine`` False; an option left out keeps the verb's default)."""
     settings: dict[str, Any] = {}
     if member_cells is not None:
         settings["member_cells"] = member_cells
@@ -413,4 +431,6 @@ def mesh_settings(
         settings["refine_kind"] = pairs
     if audit_min_ratio is not None:
         settings["audit_min_ratio"] = audit_min_ratio
+    if auto_refine is not None:
+        settings["auto_refine"] = bool(auto_refine)
     return settings

@@ -16,11 +16,16 @@ def audit_table_rows(audits: dict[str, dict]) -> list[dict[str, Any]]:
     was inflated), the thinnest member in cells, and the verdict: ``lost …`` / ``inflated …``
     naming the ratios that failed the run's threshold, ``accepted`` for a kind only the
     run's lowered threshold (``--audit-min-ratio``) let through, else ``ok``. Audits written
-    before the inflation check (no ``inflation_ratio``) get it from their ratios.
+    before the inflation check (no ``inflation_ratio``) get it from their ratios. A kind the
+    audit's automatic refinement raised (``audit_refinement``) has ``raised_from``, the level
+    it was written at, and its verdict says so (``refined from level 4 (lost x): ok``).
     """
     rows = []
     for label, a in audits.items():
         accepted = a.get("accepted") or []  # "KIND RATIO at N%": let through by the override
+        raised: dict[str, dict] = {}
+        for step in a.get("audit_refinement") or []:  # a kind's first raise: where it began
+            raised.setdefault(step["kind"], step)
         for kind, k in a["kinds"].items():
             frontal = k["frontal_ratio"]
             ratios = [k["area_ratio"], *frontal.values()]
@@ -30,6 +35,10 @@ def audit_table_rows(audits: dict[str, dict]) -> list[dict[str, Any]]:
             if not verdict:
                 let_through = [x for x in accepted if x.startswith(f"{kind} ")]
                 verdict = [f"accepted: {', '.join(let_through)}" if let_through else "ok"]
+            first = raised.get(kind)
+            if first is not None:
+                was = f"refined from level {first['from_level']} ({first['verdict_before']})"
+                verdict = [f"{was}: {'; '.join(verdict)}"]
             rows.append(
                 {
                     "label": label,
@@ -38,6 +47,7 @@ def audit_table_rows(audits: dict[str, dict]) -> list[dict[str, Any]]:
                     "cells": a.get("cells"),
                     "kind": kind,
                     "surface_level": k.get("surface_level"),
+                    "raised_from": None if first is None else first["from_level"],
                     "area_ratio": k["area_ratio"],
                     "frontal_ratio": min(frontal.values()),
                     "inflation_ratio": inflation,

@@ -47,6 +47,8 @@ class Fidelity:
         (``RunSpec.refine_kind``, ``--refine-kind KIND=LEVEL``); empty: none.
     audit_min_ratio : the mesh audit's threshold (``RunSpec.audit_min_ratio``,
         ``--audit-min-ratio``); None: its default ``rovhydro.cfd.AUDIT_MIN_RATIO``.
+    auto_refine : the audit's automatic refinement of a refused mesh (``RunSpec.auto_refine``;
+        False: ``--no-auto-refine``).
     cell_budget : the cells one run of ``mesh_level`` may have (printed, and compared with
         the meshed cells in the forces stage summary).
     max_iterations, window : CFD stopping rule (iteration limit, averaging window).
@@ -79,6 +81,7 @@ class Fidelity:
     member_cells: float | None = None
     refine_kind: tuple[tuple[str, int], ...] = ()
     audit_min_ratio: float | None = None
+    auto_refine: bool = True
     cell_budget: int | None = None
     max_iterations: int = 400
     window: int = 50
@@ -203,6 +206,8 @@ def _budget_line(f: Fidelity) -> str:
         members += ", " + ", ".join(f"{k} at snappy level {v}" for k, v in f.refine_kind)
     if f.audit_min_ratio is not None:
         members += f", mesh audit threshold {f.audit_min_ratio:g}"
+    if not f.auto_refine:
+        members += ", no automatic refinement"
     return (
         f"{f.name} mesh level {f.mesh_level}, {members}, budget {f.cell_budget or 0:,} "
         f"cells a run, surface case {f.cfd_case}"
@@ -214,18 +219,21 @@ def with_mesh_options(
     member_cells: float | None = None,
     refine_kind: tuple[tuple[str, int], ...] = (),
     audit_min_ratio: float | None = None,
+    auto_refine: bool | None = None,
     *,
     forces_given: bool = False,
 ) -> Fidelity:
     """``fid`` with the mesh options of the command line (``--member-cells``,
-    ``--refine-kind``, ``--audit-min-ratio``; None / empty keep the fidelity's). Refused, naming
-    the options, when no CFD would run: a fidelity without CFD, or measured ``--forces``."""
+    ``--refine-kind``, ``--audit-min-ratio``, ``--no-auto-refine``: ``auto_refine`` False;
+    None / empty keep the fidelity's). Refused, naming the options, when no CFD would run: a
+    fidelity without CFD, or measured ``--forces``."""
     given = [
         flag
         for flag, value in (
             ("--member-cells", member_cells),
             ("--refine-kind", refine_kind or None),
             ("--audit-min-ratio", audit_min_ratio),
+            ("--no-auto-refine", None if auto_refine is None else True),
         )
         if value is not None
     ]
@@ -239,6 +247,7 @@ def with_mesh_options(
         member_cells=member_cells,
         refine_kind=tuple(refine_kind) or None,
         audit_min_ratio=audit_min_ratio,
+        auto_refine=auto_refine,
     )
 
 

@@ -131,6 +131,7 @@ def cfd_template(vehicle: Vehicle, fid: Fidelity, n_procs: int):
         member_cells=fid.member_cells,
         refine_kind=fid.refine_kind,
         audit_min_ratio=AUDIT_MIN_RATIO if fid.audit_min_ratio is None else fid.audit_min_ratio,
+        auto_refine=fid.auto_refine,
     )
 
 
@@ -304,10 +305,28 @@ def cfd_numerics(records, fid: Fidelity, campaign_dir: Path) -> CfdNumerics:
                 "threshold": data.threshold,
                 "accepted": data.accepted,
                 "message": data.message,
+                # the kinds the audit's automatic refinement raised (from / to level, ratios)
+                "audit_refinement": getattr(data, "audit_refinement", None) or [],
                 "kinds": {
                     k: {key: v[key] for key in kept if key in v} for k, v in data.kinds.items()
                 },
             }
+    # a grid study whose level had a kind raised by the audit's automatic refinement is not
+    # one refinement ratio at that kind: named in the study (docs/cfd.md)
+    for d, entry in out["grid"].items():
+        target = fid.speeds_m_s[0] * np.asarray(direction_vector(d), dtype=float)
+        entry["audit_refined"] = [
+            f"{r.label}: "
+            + ", ".join(
+                f"{s['kind']} {s['from_level']} → {s['to_level']}"
+                for s in out["audits"][r.label]["audit_refinement"]
+            )
+            for r in records
+            if r.label in out["audits"]
+            and out["audits"][r.label]["audit_refinement"]
+            and np.allclose(np.asarray(r.nu[:3], dtype=float), target)
+            and not any(r.nu[3:])
+        ]
     return CfdNumerics.model_validate(out)
 
 

@@ -781,6 +781,13 @@ def build_report_data(
     data.mesh_audits = audit_table_rows(files.numerics.audits) if files.numerics else []
     data.loads_by_part, data.part_kinds = _part_rows(files.part_loads, corrected, ours)
     data.uncertainty, data.uncertainty_note = _uncertainty_rows(files.uncertainty, experiment)
+    grids = files.numerics.grid if files.numerics else {}
+    for row in data.uncertainty:  # a grid level whose kind the audit raised: named in it
+        refined = (grids.get(row["direction"]) or {}).get("audit_refined") or []
+        if refined:
+            row["grid_convergence"] += "; kind levels raised by the mesh audit: " + "; ".join(
+                refined
+            )
     _sensitivity_section(data, out_dir, model_file, files.metrics, png_figure)
     capability_section(data, files.capability, out_dir, png_figure)
     for name in SCENARIOS:

@@ -191,12 +191,21 @@ RefineKindOption = Annotated[
     list[str] | None, _mesh_option("--refine-kind", _REFINE_KIND, metavar="KIND=LEVEL")
 ]
 AuditMinRatioOption = Annotated[float | None, _mesh_option("--audit-min-ratio", _AUDIT_MIN_RATIO)]
+_NO_AUTO_REFINE = (
+    "a mesh the audit refuses is refused as it stands (default: each flagged kind not set by "
+    "--refine-kind is raised a snappy level and meshed again, at most two)"
+)
+NoAutoRefineOption = Annotated[bool, _mesh_option("--no-auto-refine", _NO_AUTO_REFINE)]
 
 
 def mesh_settings(
-    member_cells: float | None, refine_kind: list[str] | None, audit_min_ratio: float | None
+    member_cells: float | None,
+    refine_kind: list[str] | None,
+    audit_min_ratio: float | None,
+    no_auto_refine: bool = False,
 ) -> dict[str, Any]:
-    """``rovhydro.cfd.mesh_settings`` (imported when a verb runs: ``--help`` stays fast)."""
+    """``rovhydro.cfd.mesh_settings`` (imported when a verb runs: ``--help`` stays fast);
+    ``--no-auto-refine`` is ``auto_refine`` False, its absence the verb's default."""
     from rovhydro.cfd import mesh_settings as settings
 
-    return settings(member_cells, refine_kind, audit_min_ratio)
+    return settings(member_cells, refine_kind, audit_min_ratio, False if no_auto_refine else None)

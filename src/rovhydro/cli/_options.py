@@ -24,6 +24,7 @@ from ._common import (
     FluidKindOption,
     MemberCellsOption,
     MeshLevelOption,
+    NoAutoRefineOption,
     RefineKindOption,
     SalinityOption,
     TemperatureOption,
@@ -118,12 +119,14 @@ FLUID: Any = OptionGroup(
     FluidOptions,
 )
 
-# --- the mesh options (cli/_common.py: --member-cells, --refine-kind, --audit-min-ratio) -------
+# --- the mesh options (cli/_common.py: --member-cells, --refine-kind, --audit-min-ratio,
+# --no-auto-refine) ---
 MESH: Any = OptionGroup(
     {
         "member_cells": (MemberCellsOption, None),
         "refine_kind": (RefineKindOption, None),
         "audit_min_ratio": (AuditMinRatioOption, None),
+        "no_auto_refine": (NoAutoRefineOption, False),
     },
     mesh_settings,  # the RunSpec fields of the mesh options given
 )
