@@ -19,6 +19,8 @@ TEMPLATE = RunSpec((1.0, 0.0, 0.0), Fluid.fresh(16), reference_point_m=(0.0, 0.0
 # the +y run's mesh: its frame keeps 86 % of its x silhouette (issue 24's fairing)
 LOST = {
     "kinds": {"frame": {"area_ratio": 0.97, "frontal_ratio": {"x": 0.86, "y": 1.0, "z": 0.99}}},
+    # as run_case writes it: its automatic refinement did not get the frame through
+    "audit_refinement": [{"kind": "frame", "from_level": 3, "to_level": 5}],
 }
 
 

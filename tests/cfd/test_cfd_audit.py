@@ -45,7 +45,7 @@ def thin_stl(tmp_path_factory):
     return path
 
 
-def _spec(member_cells=None):
+def _spec(member_cells=None, **more):
     return RunSpec.along(
         "+x",
         1.0,
@@ -54,6 +54,7 @@ def _spec(member_cells=None):
         n_layers=0,
         member_cells=member_cells,
         stopping=StoppingRule(0.01, 5, 10),
+        **more,
     )
 
 
@@ -76,9 +77,11 @@ def test_stl_geometry_of_the_audit_against_hand_values(thin_stl):
 
 def test_audit_flags_a_too_coarse_mesh_of_a_thin_member(tmp_path, thin_stl, openfoam):
     case = tmp_path / "coarse"
-    write_body_case(case, _spec(), thin_stl)
+    # the audit's automatic refinement off (--no-auto-refine): refused at the levels written
+    write_body_case(case, _spec(auto_refine=False), thin_stl)
     result = run_case(case)
     assert result.status is RunStatus.MESH_LOST_GEOMETRY
+    assert result.audit_refinement == [] and "refined" not in result.message
     assert result.statistics is None and not result.status.has_forces
     audit = json.loads((case / "mesh_audit.json").read_text())
     frame, cube = audit["kinds"]["frame"], audit["kinds"]["cuboid"]
@@ -87,6 +90,7 @@ def test_audit_flags_a_too_coarse_mesh_of_a_thin_member(tmp_path, thin_stl, open
     assert cube["area_ratio"] == pytest.approx(1.0, abs=0.03)  # the cube is kept
     assert audit["thinnest_member_cells"] < 1.0
     assert "frame" in result.message
+    assert audit["audit_refinement"] == [] and audit["surface_levels"]["frame"] == 3
 
 
 def test_member_aware_refinement_keeps_the_thin_member(tmp_path, thin_stl, openfoam):

@@ -64,7 +64,8 @@ def _cfd_run(stl: Path, out: Path, *extra: str) -> subprocess.CompletedProcess:
 @pytest.fixture(scope="module")
 def refused(plate_stl, tmp_path_factory, openfoam):
     out = tmp_path_factory.mktemp("refused")
-    done = _cfd_run(plate_stl, out)
+    # the audit's automatic refinement off: the mesh as written is what is checked here
+    done = _cfd_run(plate_stl, out, "--no-auto-refine")
     return out, done
 
 
@@ -107,7 +108,9 @@ def test_the_refused_run_proceeds_with_the_advised_override_and_the_report_shows
     accept = float(advice["--audit-min-ratio"])
     assert accept < AUDIT_MIN_RATIO and audit_passes(audit, accept)
     assert not audit_passes(audit, AUDIT_MIN_RATIO)
-    done = _cfd_run(plate_stl, tmp_path, "--audit-min-ratio", advice["--audit-min-ratio"])
+    done = _cfd_run(
+        plate_stl, tmp_path, "--audit-min-ratio", advice["--audit-min-ratio"], "--no-auto-refine"
+    )
     assert done.returncode == 0, done.stdout + done.stderr
     passed = json.loads((tmp_path / "mesh_audit.json").read_text())
     assert passed["status"] == "ok" and passed["threshold"] == accept

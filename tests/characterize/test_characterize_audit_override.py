@@ -62,6 +62,7 @@ TINY = Fidelity(
     mesh_level=0,
     max_iterations=60,
     window=20,
+    auto_refine=False,  # the mesh as written is what is refused, then accepted, here
 )
 
 

@@ -21,7 +21,8 @@ pytestmark = pytest.mark.slow
 
 def test_a_study_without_forces_exits_non_zero_naming_the_options(box_toml, tmp_path):  # noqa: F811
     out = tmp_path / "study"
-    result = _study(box_toml, out, "--audit-min-ratio", "1.0")
+    # no automatic refinement: no level keeps every ratio at exactly 1.0 either
+    result = _study(box_toml, out, "--audit-min-ratio", "1.0", "--no-auto-refine")
     assert result.exit_code == 1, result.output
     rows = list(csv.DictReader((out / "study.csv").open()))
     assert [r["status"] for r in rows] == ["mesh-lost-geometry"] * 2  # every row written
