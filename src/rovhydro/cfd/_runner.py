@@ -14,6 +14,11 @@ the iteration it first held, ``rule_held_at``), and if the solver has not stoppe
 is written to the controlDict as before. Every tool's output goes to ``log.<tool>`` in the
 case; a failure keeps its tail.
 
+After ``checkMesh`` a snapped body case is audited (``rovhydro.cfd._audit``); a mesh the
+audit refuses is meshed again with each flagged kind one snappy level up, at most
+``AUTO_REFINE_LEVELS`` (:func:`_mesh_audited`; ``RunSpec.auto_refine``), before the run is
+refused as ``mesh-lost-geometry``.
+
 With a mesh store (``run_case(..., mesh_store=DIR)``) the meshing steps run once per set of
 identical meshing inputs (:func:`mesh_key`: the meshing dictionaries and surfaces): the first
 run meshes under a file lock and keeps ``constant/polyMesh`` in ``DIR/<key>/``; every later run
