@@ -127,6 +127,10 @@ def test_which_kinds_the_automatic_refinement_raises():
     capped = {"kinds": {"skid": _kind(AUTO_REFINE_MAX_LEVEL, lost=["x"])}}
     raised, why = auto_refine_levels(capped, {}, {"skid": AUTO_REFINE_MAX_LEVEL})
     assert raised == {} and f"snappy level {AUTO_REFINE_MAX_LEVEL}" in (why or "")
+    # at most AUTO_REFINE_LEVELS more meshings of a run, whichever kinds they raised
+    raised, why = auto_refine_levels(audit, {}, written, meshed=AUTO_REFINE_LEVELS)
+    assert raised == {} and why == f"meshed 2 more times already (at most {AUTO_REFINE_LEVELS})"
+    assert auto_refine_levels(audit, {}, written, meshed=AUTO_REFINE_LEVELS - 1)[0]
     # a porous zone refused: not refined automatically (docs/cfd.md)
     porous = {"kinds": {}, "porous_zones": {"porous_0": {"lost": ["volume"], "inflated": []}}}
     assert auto_refine_levels(porous, {}, {})[0] == {}
@@ -225,6 +229,7 @@ def test_a_lost_kind_passes_after_the_automatic_refinement_and_it_is_recorded(
     assert result.status is RunStatus.MESHING, result.message  # not refused
     (step,) = result.audit_refinement
     assert (step["kind"], step["from_level"], step["to_level"]) == ("frame", 3, 4)
+    assert step["round"] == 1
     # 0.57 of a cell wide at level 3: dropped; 1.13 cells at level 4: kept
     assert step["ratios_before"]["area"] < AUDIT_MIN_RATIO and step["verdict_before"] != "ok"
     after = step["ratios_after"]

@@ -40,8 +40,8 @@ The result, written as ``mesh_audit.json`` beside the case record::
 and, added by the runner: ``cells``, ``surface_levels`` (the levels meshed), and its automatic
 refinement of a refused mesh (``RunSpec.auto_refine``, :func:`auto_refine_levels`)::
 
-    "audit_refinement": [{"kind", "from_level", "to_level", "ratios_before", "ratios_after",
-                          "verdict_before", "verdict_after"}],
+    "audit_refinement": [{"kind", "round", "from_level", "to_level", "ratios_before",
+                          "ratios_after", "verdict_before", "verdict_after"}],
     "audit_refinement_stopped": null | "why a refused mesh was not refined (further)"
 
 ``ratios_*``: meshed / STL ``area``, ``x``, ``y``, ``z`` and ``added_x`` … (the kind's
@@ -72,8 +72,10 @@ AUDIT_OPTIONS = {
 }
 ADVISED_MEMBER_CELLS = 2.0  # a refined kind's thinnest member: at least this many cells
 # the automatic refinement of a refused mesh (RunSpec.auto_refine; rovhydro.cfd._runner): at
-# most this many snappy levels above the written one on a kind, one a meshing, so at most
-# this many more meshings of a run. Each level halves the kind's surface cell (about 4× its
+# most this many more meshings of a run, each raising every flagged kind one snappy level, so
+# at most this many levels above the written one on a kind. (Rounds are counted too: raising
+# one kind moves its neighbours' junction faces, and the small ROV at level 0 flagged new
+# kinds in each of three rounds.) Each level halves the kind's surface cell (about 4× its
 # surface faces): one level was what ROV-1000's quick needed by hand (the 100 × 120 mm skid at
 # 87 % of its x silhouette, passed with --refine-kind skid=5 at mesh level 2), two cover a kind
 # one cell short at a coarse grid level (skid=6 at level 1); a kind still refused after two
@@ -448,15 +450,19 @@ def audit_advice(
 
 
 def auto_refine_levels(
-    audit: dict, refine_kind: dict[str, int] | None, written: dict[str, int]
+    audit: dict, refine_kind: dict[str, int] | None, written: dict[str, int], meshed: int = 0
 ) -> tuple[dict[str, int], str | None]:
     """The automatic refinement of a refused audit: ``({kind: new level}, None)`` raising
-    every flagged kind one snappy level, or ``({}, why not)`` when one of them cannot be
-    raised — a kind set by hand (``refine_kind``: its level is the user's), a kind already
-    :data:`AUTO_REFINE_LEVELS` above its ``written`` level (the case as written) or at
-    :data:`AUTO_REFINE_MAX_LEVEL` — or a porous zone is flagged (not refined automatically:
-    its level is already chosen from the plate's thickness, ``porous_levels``): the run is
-    refused as it stands, since a kind left as it is would refuse it again."""
+    every flagged kind one snappy level, or ``({}, why not)`` when the run has had its
+    :data:`AUTO_REFINE_LEVELS` more meshings (``meshed``: those so far) or one of the flagged
+    kinds cannot be raised — a kind set by hand (``refine_kind``: its level is the user's), a
+    kind already :data:`AUTO_REFINE_LEVELS` above its ``written`` level (the case as written)
+    or at :data:`AUTO_REFINE_MAX_LEVEL` — or a porous zone is flagged (not refined
+    automatically: its level is already chosen from the plate's thickness,
+    ``porous_levels``): the run is refused as it stands, since a kind left as it is would
+    refuse it again."""
+    if meshed >= AUTO_REFINE_LEVELS:
+        return {}, f"meshed {meshed} more times already (at most {AUTO_REFINE_LEVELS})"
     refine_kind = dict(refine_kind or {})
     zones = [
         z

@@ -93,8 +93,8 @@ class RunResult:
     rule_held_at: int | None = None
     stopped_by: str | None = None
     # the mesh audit's automatic refinement (RunSpec.auto_refine): one entry per kind raised,
-    # {"kind", "from_level", "to_level", "ratios_before", "ratios_after", "verdict_before",
-    # "verdict_after"} (docs/cfd.md "Automatic refinement"); [] when none was needed
+    # {"kind", "round", "from_level", "to_level", "ratios_before", "ratios_after",
+    # "verdict_before", "verdict_after"} (docs/cfd.md "Automatic refinement"); [] when none
     audit_refinement: list[dict] = field(default_factory=list)
 
     @property
@@ -651,7 +651,7 @@ def _mesh_audited(
 
     While the audit refuses a snapped body case and ``rovhydro.cfd.auto_refine_levels`` gives
     kinds to raise (every flagged kind one snappy level, none set by ``--refine-kind``, at most
-    ``AUTO_REFINE_LEVELS`` above the level written), the case's meshing dictionaries and
+    ``AUTO_REFINE_LEVELS`` more meshings), the case's meshing dictionaries and
     record are rewritten at the raised levels (``raise_surface_levels``) and it is meshed and
     audited again; else ``mesh-lost-geometry`` with the audit's message. Each raise is an
     entry of ``result.audit_refinement`` (and of ``mesh_audit.json``'s). With a mesh store
@@ -683,7 +683,8 @@ def _mesh_audited(
         if not auto:
             write_audit(case, audit)
             raise _Failure(RunStatus.MESH_LOST_GEOMETRY, audit["message"], log)
-        raised, why = auto_refine_levels(audit, record.spec.get("refine_kind"), written)
+        meshed = max((step["round"] for step in steps), default=0)
+        raised, why = auto_refine_levels(audit, record.spec.get("refine_kind"), written, meshed)
         if not raised:
             audit["audit_refinement_stopped"] = why
             write_audit(case, audit)
@@ -695,6 +696,7 @@ def _mesh_audited(
             steps.append(
                 {
                     "kind": kind,
+                    "round": meshed + 1,  # the how-manieth more meshing raised it
                     "from_level": int(entry["surface_level"]),
                     "to_level": level,
                     "ratios_before": _ratios(entry),
