@@ -279,3 +279,25 @@ def test_a_kind_set_by_hand_is_not_raised(tmp_path, thin_stl, openfoam):
     (refine,) = [a for a in audit["advice"] if a["setting"] == "refine_kind"]
     assert refine["value"] == "frame=5"  # 2 cells across 20 mm: 2 · 0.2821 / 0.02 = 28 → 2⁵
     assert "--refine-kind frame=3" not in result.message.replace("set by --refine-kind", "")
+
+
+def test_the_message_gives_each_raised_kind_its_final_verdict():
+    """The small ROV at level 0 (docs/cfd.md): the cylinder passed after its raise in round
+    1 and failed again in round 2's audit, when the buoyancy next to it was raised; the run's
+    message must say "lost z" for it, not the "ok" of its last raise."""
+    from rovhydro.cfd._runner import _refinement_note
+
+    steps = [
+        {"kind": "buoyancy", "round": 1, "from_level": 3, "to_level": 4},
+        {"kind": "cylinder", "round": 1, "from_level": 3, "to_level": 4},
+        {"kind": "buoyancy", "round": 2, "from_level": 4, "to_level": 5},
+    ]
+    for s, before, after in zip(
+        steps, ("lost area, y", "lost y", "lost area"), ("lost area", "ok", "ok"), strict=True
+    ):
+        s |= {"verdict_before": before, "verdict_after": after}
+    final = {"kinds": {"buoyancy": _kind(5), "cylinder": _kind(4, lost=["z"])}}
+    note = _refinement_note(steps, final)
+    assert "buoyancy from snappy level 3 to 5 (lost area, y → ok)" in note
+    assert "cylinder from snappy level 3 to 4 (lost y → lost z)" in note
+    assert "cylinder from snappy level 3 to 4 (lost y → ok)" in _refinement_note(steps)

@@ -517,7 +517,9 @@ def run_case(
         result.timings_s["meshing"] = time.monotonic() - start
         _porous_coefficients(case, record, result.mesh, log)
         if not solve:
-            result.message = "meshed, not solved" + _refinement_note(result.audit_refinement)
+            result.message = "meshed, not solved" + _refinement_note(
+                result.audit_refinement, result.mesh_audit
+            )
             return result
         entry = None if reused is None or mesh_store is None else Path(mesh_store) / reused[0]
         if entry is not None and warm_start and n_procs == 1:
@@ -609,7 +611,7 @@ def run_case(
             )
         if result.warm_start_from is not None:
             result.message += f"; started from the solution of {result.warm_start_from}"
-        result.message += _refinement_note(result.audit_refinement)
+        result.message += _refinement_note(result.audit_refinement, result.mesh_audit)
         result.log_tail = log_tail(log, 10)
     except _Failure as failure:
         result.status, result.message, result.log_tail = (
@@ -689,7 +691,8 @@ def _mesh_audited(
             audit["audit_refinement_stopped"] = why
             write_audit(case, audit)
             further = "further" if steps else "automatically"
-            message = audit["message"] + _refinement_note(steps) + f"; not refined {further}: {why}"
+            note = _refinement_note(steps, audit)
+            message = audit["message"] + note + f"; not refined {further}: {why}"
             raise _Failure(RunStatus.MESH_LOST_GEOMETRY, message, log)
         for kind, level in raised.items():
             entry = audit["kinds"][kind]
@@ -733,12 +736,14 @@ def _verdict(entry: dict) -> str:
     return "; ".join(parts) or "ok"
 
 
-def _refinement_note(steps: list[dict]) -> str:
+def _refinement_note(steps: list[dict], audit: dict | None = None) -> str:
     """``; the mesh audit refined skid from snappy level 4 to 5 (lost x → ok)`` of a run's
     automatic refinement ("" when there was none): a kind raised twice, from the first level
-    to the last."""
+    to the last, and its verdict in the final ``audit`` (a kind that passed after its raise
+    can fail again when a neighbour is raised next), or after its last raise."""
     if not steps:
         return ""
+    final = {k: _verdict(e) for k, e in (audit or {}).get("kinds", {}).items()}
     first: dict[str, dict] = {}
     last: dict[str, dict] = {}
     for step in steps:
@@ -746,7 +751,8 @@ def _refinement_note(steps: list[dict]) -> str:
         last[step["kind"]] = step
     parts = [
         f"{kind} from snappy level {first[kind]['from_level']} to {last[kind]['to_level']} "
-        f"({first[kind]['verdict_before']} → {last[kind]['verdict_after'] or 'not meshed'})"
+        f"({first[kind]['verdict_before']} → "
+        f"{final.get(kind) or last[kind]['verdict_after'] or 'not meshed'})"
         for kind in first
     ]
     return "; the mesh audit refined " + ", ".join(parts) + " (off: --no-auto-refine)"
