@@ -301,3 +301,35 @@ def test_the_message_gives_each_raised_kind_its_final_verdict():
     assert "buoyancy from snappy level 3 to 5 (lost area, y → ok)" in note
     assert "cylinder from snappy level 3 to 4 (lost y → lost z)" in note
     assert "cylinder from snappy level 3 to 4 (lost y → ok)" in _refinement_note(steps)
+
+
+@pytest.mark.slow
+def test_a_refined_mesh_that_checkmesh_refuses_names_the_refinement_and_the_first_refusal(
+    tmp_path, thin_stl, openfoam, monkeypatch
+):
+    """ROV-1000's level-1 grid runs in ±y, +z (2026-12-24): the skid, inflated to 120 % at
+    level 4, was raised to 5, and snappy's level-5 mesh had 202 negative cells. The run must
+    not end with a bare "checkMesh: negative cell volumes": it names the refinement that made
+    the mesh, why the mesh before it was refused, and options the verbs have. The broken
+    second mesh is injected (the meshes are real: the bar case meshed twice)."""
+    from rovhydro.cfd import _runner
+
+    real = _runner._check_mesh_usable
+    calls = []
+
+    def second_is_broken(mesh, record, log):
+        calls.append(mesh.get("cells"))
+        if len(calls) == 2:
+            raise _runner._Failure(RunStatus.MESH_FAILED, "checkMesh: negative cell volumes", log)
+        real(mesh, record, log)
+
+    monkeypatch.setattr(_runner, "_check_mesh_usable", second_is_broken)
+    case = tmp_path / "broken"
+    write_body_case(case, _spec(), thin_stl)
+    result = run_case(case, solve=False)
+    assert len(calls) == 2 and result.status is RunStatus.MESH_FAILED
+    assert result.message.startswith("checkMesh: negative cell volumes")
+    assert "the mesh audit refined frame from snappy level 3 to 4" in result.message
+    assert "the mesh before it was refused: the mesh lost or inflated geometry" in result.message
+    for option in ("--refine-kind", "--audit-min-ratio", "--no-auto-refine"):
+        assert option in result.message

@@ -669,8 +669,21 @@ def _mesh_audited(
     written = dict(record.surface_levels or {})
     auto = bool(record.spec.get("auto_refine", True)) and record.cells_across_requested is None
     steps = result.audit_refinement
+    refused = ""  # the audit's message of the mesh the last refinement replaced
     while True:
-        result.mesh, reused, log = _mesh_checked(case, record, store, env, deadline, poll_s)
+        try:
+            result.mesh, reused, log = _mesh_checked(case, record, store, env, deadline, poll_s)
+        except _Failure as failure:
+            if not steps:
+                raise
+            # the refined mesh is broken (e.g. negative cells where snappy met a finer
+            # level): say which refinement made it and what the mesh before it lacked
+            failure.message += (
+                _refinement_note(steps) + f"; the mesh before it was refused: {refused}; "
+                "refine by hand instead (--refine-kind KIND=LEVEL) or accept the coarser "
+                "mesh (--audit-min-ratio R with --no-auto-refine)"
+            )
+            raise
         audit = result.mesh_audit = _audit(case, record, result.mesh)
         if audit is None:
             return record, reused, log
@@ -685,6 +698,7 @@ def _mesh_audited(
         if not auto:
             write_audit(case, audit)
             raise _Failure(RunStatus.MESH_LOST_GEOMETRY, audit["message"], log)
+        refused = audit["message"]
         meshed = max((step["round"] for step in steps), default=0)
         raised, why = auto_refine_levels(audit, record.spec.get("refine_kind"), written, meshed)
         if not raised:
