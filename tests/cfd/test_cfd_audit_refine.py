@@ -333,3 +333,45 @@ def test_a_refined_mesh_that_checkmesh_refuses_names_the_refinement_and_the_firs
     assert "the mesh before it was refused: the mesh lost or inflated geometry" in result.message
     for option in ("--refine-kind", "--audit-min-ratio", "--no-auto-refine"):
         assert option in result.message
+
+
+@pytest.mark.slow
+def test_a_layered_mesh_with_negative_cells_is_meshed_again_without_layers(
+    tmp_path, thin_stl, openfoam, monkeypatch
+):
+    """snappy's layer addition can leave negative cells (ROV-1000's level-1 grid runs in ±y,
+    ±z, 2026-12-24: 202 of them, 1 458 illegal faces; the same case meshed with
+    ``addLayers false`` passed checkMesh). Such a mesh is meshed once more without layers,
+    and the run says so. The first checkMesh refusal is injected (both meshings real)."""
+    from rovhydro.cfd import _runner
+
+    real = _runner._check_mesh_usable
+    calls = []
+
+    def first_is_broken(mesh, record, log):
+        calls.append(mesh.get("cells"))
+        if len(calls) == 1:
+            raise _runner._Failure(RunStatus.MESH_FAILED, "checkMesh: negative cell volumes", log)
+        real(mesh, record, log)
+
+    monkeypatch.setattr(_runner, "_check_mesh_usable", first_is_broken)
+    spec = RunSpec.along(
+        "+x", 1.0, Fluid(998.2, 1.0e-6), mesh_level=0, n_layers=1, refine_kind={"frame": 4},
+        stopping=StoppingRule(0.01, 5, 10),
+    )  # fmt: skip
+    case = tmp_path / "layers"
+    write_body_case(case, spec, thin_stl)
+    snappy = case / "system" / "snappyHexMeshDict"
+    assert "addLayers true;" in snappy.read_text()
+    result = run_case(case, solve=False)
+    assert len(calls) == 2 and result.status is RunStatus.MESHING, result.message
+    assert "addLayers false;" in snappy.read_text()
+    assert result.layers_dropped.startswith("the mesh with wall layers was refused (checkMesh")
+    assert result.as_dict()["layers_dropped"] == result.layers_dropped
+    # a mesh without layers that checkMesh refuses is not retried: the failure stands
+    calls.clear()
+    again = tmp_path / "no-layers"
+    write_body_case(again, _spec(refine_kind={"frame": 4}), thin_stl)
+    refused = run_case(again, solve=False)
+    assert len(calls) == 1 and refused.status is RunStatus.MESH_FAILED
+    assert refused.layers_dropped is None

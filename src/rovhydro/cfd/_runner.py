@@ -96,6 +96,10 @@ class RunResult:
     # {"kind", "round", "from_level", "to_level", "ratios_before", "ratios_after",
     # "verdict_before", "verdict_after"} (docs/cfd.md "Automatic refinement"); [] when none
     audit_refinement: list[dict] = field(default_factory=list)
+    # why the case was meshed again without wall layers (None: its layers were kept): a
+    # layered mesh checkMesh refused for negative cells (snappy's layer addition leaves them
+    # where it cannot fix its illegal faces), meshed once more with ``addLayers false``
+    layers_dropped: str | None = None
 
     @property
     def cells(self) -> int | None:
@@ -118,6 +122,7 @@ class RunResult:
             "rule_held_at": self.rule_held_at,
             "stopped_by": self.stopped_by,
             "audit_refinement": self.audit_refinement,
+            "layers_dropped": self.layers_dropped,
         }
 
 
@@ -520,6 +525,8 @@ def run_case(
             result.message = "meshed, not solved" + _refinement_note(
                 result.audit_refinement, result.mesh_audit
             )
+            if result.layers_dropped is not None:
+                result.message += f"; {result.layers_dropped}"
             return result
         entry = None if reused is None or mesh_store is None else Path(mesh_store) / reused[0]
         if entry is not None and warm_start and n_procs == 1:
@@ -612,6 +619,8 @@ def run_case(
         if result.warm_start_from is not None:
             result.message += f"; started from the solution of {result.warm_start_from}"
         result.message += _refinement_note(result.audit_refinement, result.mesh_audit)
+        if result.layers_dropped is not None:
+            result.message += f"; {result.layers_dropped}"
         result.log_tail = log_tail(log, 10)
     except _Failure as failure:
         result.status, result.message, result.log_tail = (
@@ -674,6 +683,10 @@ def _mesh_audited(
         try:
             result.mesh, reused, log = _mesh_checked(case, record, store, env, deadline, poll_s)
         except _Failure as failure:
+            if result.layers_dropped is None and _negative_cells_in_layers(case, failure):
+                result.layers_dropped = _drop_layers(case, failure.message)
+                shutil.rmtree(case / "constant" / "polyMesh", ignore_errors=True)
+                continue
             if not steps:
                 raise
             # the refined mesh is broken (e.g. negative cells where snappy met a finer
@@ -729,6 +742,33 @@ def _mesh_audited(
             raise _Failure(RunStatus.MESH_LOST_GEOMETRY, message, log) from err
         record = read_case_record(case)
         shutil.rmtree(case / "constant" / "polyMesh", ignore_errors=True)  # no cell zone left
+
+
+def _negative_cells_in_layers(case: Path, failure: _Failure) -> bool:
+    """Whether checkMesh refused the mesh for negative cells and snappy added wall layers."""
+    if (
+        failure.status is not RunStatus.MESH_FAILED
+        or "negative cell volumes" not in failure.message
+    ):
+        return False
+    snappy = case / "system" / "snappyHexMeshDict"
+    return (
+        snappy.is_file() and re.search(r"^addLayers\s+true;", snappy.read_text(), re.M) is not None
+    )
+
+
+def _drop_layers(case: Path, why: str) -> str:
+    """Switch snappy's wall layers off in the case (``addLayers false``, every other setting
+    kept, so the mesh key is that of the same case written without layers) and say why: the
+    first cell is then the snapped surface cell, its y+ as the run reports it (the wall
+    functions of the steady method hold it; a layer-resolved y+ target does not)."""
+    snappy = case / "system" / "snappyHexMeshDict"
+    text = snappy.read_text(encoding="utf-8")
+    snappy.write_text(re.sub(r"^addLayers\s+true;", "addLayers false;", text, flags=re.M), "utf-8")
+    return (
+        f"the mesh with wall layers was refused ({why}): meshed again without layers, the "
+        "first cell the snapped surface cell (y+ as reported)"
+    )
 
 
 def _ratios(entry: dict) -> dict[str, float]:
