@@ -69,5 +69,5 @@ def test_a_grid_level_whose_kind_the_audit_raised_is_named_in_its_study(tmp_path
         write_audit(tmp_path / "runs" / r.id, audit)
     out = cfd_numerics(records, fid, tmp_path)
     assert out.grid["+x"]["audit_refined"] == ["+x L1: skid 4 → 5"]
-    assert out.grid["-x"]["audit_refined"] == []
+    assert "audit_refined" not in out.grid["-x"]  # absent when none (as identify reads it)
     assert out.audits["+x L1"]["audit_refinement"] == steps

@@ -312,10 +312,11 @@ def cfd_numerics(records, fid: Fidelity, campaign_dir: Path) -> CfdNumerics:
                 },
             }
     # a grid study whose level had a kind raised by the audit's automatic refinement is not
-    # one refinement ratio at that kind: named in the study (docs/cfd.md)
+    # one refinement ratio at that kind: named in the study (docs/cfd.md); absent when none,
+    # so the record equals the one `identify --numerics-from-runs` reads off an export
     for d, entry in out["grid"].items():
         target = fid.speeds_m_s[0] * np.asarray(direction_vector(d), dtype=float)
-        entry["audit_refined"] = [
+        refined = [
             f"{r.label}: "
             + ", ".join(
                 f"{s['kind']} {s['from_level']} → {s['to_level']}"
@@ -327,6 +328,8 @@ def cfd_numerics(records, fid: Fidelity, campaign_dir: Path) -> CfdNumerics:
             and np.allclose(np.asarray(r.nu[:3], dtype=float), target)
             and not any(r.nu[3:])
         ]
+        if refined:
+            entry["audit_refined"] = refined
     return CfdNumerics.model_validate(out)
 
 
