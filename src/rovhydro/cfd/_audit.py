@@ -13,7 +13,12 @@ any silhouette, or above its inverse, makes the mesh ``mesh-lost-geometry``. A s
 judged inflated by its part outside the whole body's STL silhouette (``added_ratio``): a
 neighbour's face that joined the kind's patch at a junction is not a change of shape (the
 example's skids at level 1: 113 % of their bottom silhouette meshed — a 10 mm ledge of the
-frame bar above them — and 100 % outside the body). It also gives the
+frame bar above them — and 100 % outside the body). Loss is judged by the kind's STL surface
+*present* in the meshed body, whatever patch its faces were given (``kept_ratio``: a piece of
+the surface is present where a body wall face lies within :data:`PRESENT_CELLS` surface cells
+of it): snappy gives a face at a junction to the nearer surface's patch, which is not a loss
+(``kept_own_patch``: the kind's own patch over its STL, as ``area_ratio`` and
+``frontal_ratio``). It also gives the
 thinnest member's thickness in local surface cells, and advice that names the settings to
 change (``--refine-kind KIND=LEVEL``, ``--member-cells N``, ``--audit-min-ratio R``: options
 of every verb that runs the audit), never one already in force.
@@ -29,7 +34,10 @@ The result, written as ``mesh_audit.json`` beside the case record::
     {"kinds": {KIND: {"stl_area_m2", "mesh_area_m2", "area_ratio",
                       "frontal_ratio": {"x", "y", "z"},
                       "inflation_ratio": {"area", "x", "y", "z", "max"},
-                      "added_ratio": {"x", "y", "z"}, "lost": [...], "inflated": [...], "member_thickness_m",
+                      "added_ratio": {"x", "y", "z"},
+                      "kept_ratio": {"area", "x", "y", "z"},
+                      "kept_own_patch": {"area", "x", "y", "z"},
+                      "lost": [...], "inflated": [...], "member_thickness_m",
                       "surface_cell_m", "member_cells", "surface_level"}},
      "porous_zones": {ZONE: {"region", "cells", "zone_volume_m3", "plate_volume_m3",
                              "volume_ratio", "zone_thickness_m", "thickness_m",
@@ -44,8 +52,8 @@ refinement of a refused mesh (``RunSpec.auto_refine``, :func:`auto_refine_levels
                           "ratios_after", "verdict_before", "verdict_after"}],
     "audit_refinement_stopped": null | "why a refused mesh was not refined (further)"
 
-``ratios_*``: meshed / STL ``area``, ``x``, ``y``, ``z`` and ``added_x`` … (the kind's
-silhouette outside the body's); ``verdict_*``: ``ok``, ``lost x``, ``inflated z``.
+``ratios_*``: meshed / STL ``area``, ``x``, ``y``, ``z``, ``added_x`` … (the kind's
+silhouette outside the body's) and ``kept_area``, ``kept_x`` … (present in the body); ``verdict_*``: ``ok``, ``lost x``, ``inflated z``.
 """
 
 from __future__ import annotations
@@ -191,6 +199,77 @@ def member_thickness_m(tris: np.ndarray, kind_tris: np.ndarray) -> float:
     return float(t[good][order][min(k, len(order) - 1)])
 
 
+# the loss side: a kind's STL surface is *present* in the mesh where a meshed wall face of any
+# body patch lies within this many of the kind's surface cells of it. snappy's patch of a face
+# at a junction is the nearer surface's, so a tube's faces where it meets a block join the
+# block's patch (the small ROV at mesh level 1: 13 % of its tubes' z silhouette outside their
+# own patch, 0.01 % outside the meshed body): judged by its own patch it was "lost" at every
+# level. Half a cell: a snapped face lies on the surface to within its chord's sagitta
+# (c²/8R, 0.1 c on a tube of R = 1.25 c) and snappy's snap tolerance; a member the
+# castellation dropped (less than about a cell thick) has no face within half a cell but in a
+# band ≤ c/2 wide along the lines where it met another part, and a face of a neighbour a gap
+# away (the 12 mm gap of test_cfd_audit_inflation, 0.6 c) is farther than that
+PRESENT_CELLS = 0.5
+PRESENT_NEIGHBOURS = 8  # wall faces whose distance is measured, per piece
+
+
+def _subdivided(tris: np.ndarray, edge_m: float) -> np.ndarray:
+    """The triangles cut in two at the midpoint of their longest edge until no edge exceeds
+    ``edge_m`` [m]: the same surface, in pieces of at most that size."""
+    done = []
+    tris = np.asarray(tris, dtype=float)
+    while len(tris):
+        edges = np.linalg.norm(tris - np.roll(tris, -1, axis=1), axis=2)  # edge k: k → k+1
+        big = edges.max(axis=1) > edge_m
+        done.append(tris[~big])
+        tris, k = tris[big], edges[big].argmax(axis=1)
+        rows = np.arange(len(tris))
+        a, b, c = tris[rows, k], tris[rows, (k + 1) % 3], tris[rows, (k + 2) % 3]
+        m = (a + b) / 2
+        tris = np.concatenate([np.stack((a, m, c), axis=1), np.stack((m, b, c), axis=1)])
+    return np.concatenate(done) if done else np.zeros((0, 3, 3))
+
+
+def present_pieces(
+    tris: np.ndarray, walls: np.ndarray, cell_m: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """``(pieces, present)``: a kind's STL triangles ``tris`` cut into pieces of at most one
+    surface cell ``cell_m`` [m], and which of them are in the meshed body — a face of
+    ``walls`` (every body patch's triangles, whatever their patch) within
+    d = :data:`PRESENT_CELLS` × ``cell_m`` of the piece's centroid (the exact point–triangle
+    distance to the :data:`PRESENT_NEIGHBOURS` faces of nearest centroid: a nearer face
+    missed among them can only make a piece lost, never kept)."""
+    import trimesh
+    from scipy.spatial import cKDTree
+
+    pieces = _subdivided(tris, cell_m)
+    present = np.zeros(len(pieces), dtype=bool)
+    if not len(walls) or not len(pieces):
+        return pieces, present
+    walls = np.asarray(walls, dtype=float)
+    at = pieces.mean(axis=1)
+    k = min(PRESENT_NEIGHBOURS, len(walls))
+    _, near = cKDTree(walls.mean(axis=1)).query(at, k=k)
+    near = near.reshape(len(at), k)
+    points = np.repeat(at, k, axis=0)
+    closest = trimesh.triangles.closest_point(walls[near.ravel()], points)
+    distance = np.linalg.norm(closest - points, axis=1).reshape(len(at), k).min(axis=1)
+    return pieces, distance <= PRESENT_CELLS * cell_m
+
+
+def kept_ratios(tris: np.ndarray, walls: np.ndarray, cell_m: float) -> dict[str, float]:
+    """A kind's surface present in the meshed body over its STL surface [-]: ``area`` and the
+    silhouettes ``x``, ``y``, ``z`` of its present pieces (:func:`present_pieces`) over the
+    kind's; 1 for a silhouette of no area (nothing to lose)."""
+    pieces, present = present_pieces(tris, walls, cell_m)
+    area = _areas(pieces)
+    out = {"area": float(area[present].sum() / area.sum()) if area.sum() > 0 else 1.0}
+    for axis in "xyz":
+        ref = projected_area(tris, axis)
+        out[axis] = projected_area(pieces[present], axis) / ref if ref > 0 else 1.0
+    return out
+
+
 def patch_triangles(case_dir: str | Path) -> dict[str, np.ndarray]:
     """Fan-triangulated faces (n, 3, 3) [m] of every wall patch of ``constant/polyMesh``."""
     from foamlib import FoamFile
@@ -260,8 +339,10 @@ def _binary_lists(path: Path) -> list[np.ndarray] | None:
 
 
 def _kept_ratios(entry: dict) -> dict[str, float]:
-    """A kind's meshed / STL ratios by name, judged for loss: ``area``, silhouettes x, y, z."""
-    return {"area": entry["area_ratio"], **entry["frontal_ratio"]}
+    """A kind's ratios judged for loss, by name: ``area``, silhouettes x, y, z of its surface
+    present in the meshed body (``kept_ratio``), or its own patch's meshed / STL ratios in an
+    audit written before it."""
+    return entry.get("kept_ratio") or {"area": entry["area_ratio"], **entry["frontal_ratio"]}
 
 
 def _inflation_ratios(entry: dict) -> dict[str, float]:
@@ -532,6 +613,9 @@ def audit_mesh(
     # frame face at a plate's edge is not geometry the mesh added), from the case's plates
     shape = [every] + [np.asarray(t) for t in porous_triangles or []]
     body = {axis: projected_section(np.concatenate(shape), axis) for axis in "xyz"}
+    # every body wall face, whatever its patch: what the loss side looks for (kept_ratios)
+    walls = [t for n, t in patches.items() if n.startswith(patch_prefix.rstrip("_"))]
+    body_walls = np.concatenate(walls) if walls else np.zeros((0, 3, 3))
     kinds: dict[str, dict] = {}
     for kind, tris in sorted(solids.items()):
         name = f"{patch_prefix}{kind}"
@@ -564,6 +648,10 @@ def audit_mesh(
             # per silhouette: 1 + (its part outside the whole body's STL silhouette) / its
             # STL silhouette; above 1 / threshold the kind is inflated
             "added_ratio": added,
+            # judged for loss: the kind's STL surface present in the meshed body, in any
+            # patch (kept_ratios); its own patch's meshed / STL ratios beside it
+            "kept_ratio": kept_ratios(tris, body_walls, float(cell)),
+            "kept_own_patch": {"area": area_ratio, **frontal},
             "member_thickness_m": thickness if finite else None,  # None: no ray met a wall
             "surface_cell_m": float(cell),
             "member_cells": thickness / float(cell) if finite else None,
@@ -695,16 +783,17 @@ def read_mesh_audit(path: str | Path) -> MeshAudit:
 
 
 def audit_summary(audit: dict) -> str:
-    """Lines for a terminal: per kind its meshed / STL area and silhouettes (a ratio that
+    """Lines for a terminal: per kind its area and silhouettes present in the meshed body
+    (``kept_ratio``, or its own patch's in an older audit; a ratio that
     fails the audit marked ``lost`` or ``inflated``), surface level, member cells; status."""
     lines = [f"mesh audit: {audit['status']} — {audit['message']}"]
     for kind, e in audit["kinds"].items():
-        f = e["frontal_ratio"]
+        f = _kept_ratios(e)  # what loss is judged by: present in the meshed body
         marks = [f"lost {', '.join(e['lost'])}"] if e.get("lost") else []
         marks += [f"inflated {', '.join(e['inflated'])}"] if e.get("inflated") else []
         level = f"  level {e['surface_level']}" if "surface_level" in e else ""
         lines.append(
-            f"  {kind:10s} area {e['area_ratio']:6.1%}  silhouette x {f['x']:6.1%} "
+            f"  {kind:10s} area {f['area']:6.1%}  silhouette x {f['x']:6.1%} "
             f"y {f['y']:6.1%} z {f['z']:6.1%}{level}  thinnest member "
             + (
                 "not measured"

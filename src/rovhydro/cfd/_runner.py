@@ -720,12 +720,15 @@ def _mesh_audited(
 def _ratios(entry: dict) -> dict[str, float]:
     """A kind's ratios of an audit, as an automatic refinement records them: meshed / STL of
     its area and silhouettes (``area``, ``x``, ``y``, ``z``) and, per silhouette, the part
-    outside the body's (``added_x`` …, what inflation is judged by)."""
+    outside the body's (``added_x`` …, what inflation is judged by) and the part present in the
+    meshed body (``kept_area``, ``kept_x`` …, what loss is judged by)."""
     added = entry.get("added_ratio") or {}
+    kept = entry.get("kept_ratio") or {}  # present in the meshed body: what loss is judged by
     return {
         "area": entry["area_ratio"],
         **entry["frontal_ratio"],
         **{f"added_{axis}": value for axis, value in added.items()},
+        **{f"kept_{name}": value for name, value in kept.items()},
     }
 
 
