@@ -86,6 +86,12 @@ def test_audit_flags_a_too_coarse_mesh_of_a_thin_member(tmp_path, thin_stl, open
     audit = json.loads((case / "mesh_audit.json").read_text())
     frame, cube = audit["kinds"]["frame"], audit["kinds"]["cuboid"]
     assert frame["area_ratio"] < 0.9 and audit["status"] == "mesh-lost-geometry"
+    # judged by presence in the meshed body (any patch) the dropped bar is lost as well: no
+    # wall face within half a surface cell (15 mm) of it but near the cube, a band ≤ 15 mm of
+    # its 450 mm outside the cube (≤ 3.3 % of its sides' area, plus its end face if kept)
+    kept = frame["kept_ratio"]
+    assert kept["area"] < 0.1 and "area" in frame["lost"]
+    assert frame["kept_own_patch"] == {"area": frame["area_ratio"], **frame["frontal_ratio"]}
     assert frame["stl_area_m2"] == pytest.approx(4 * BAR_M * OUTSIDE_M + BAR_M**2, rel=1e-3)
     assert cube["area_ratio"] == pytest.approx(1.0, abs=0.03)  # the cube is kept
     assert audit["thinnest_member_cells"] < 1.0
@@ -103,6 +109,7 @@ def test_member_aware_refinement_keeps_the_thin_member(tmp_path, thin_stl, openf
     assert audit["status"] == "ok"
     frame = audit["kinds"]["frame"]
     assert frame["area_ratio"] > 0.9 and min(frame["frontal_ratio"].values()) > 0.9
+    assert min(frame["kept_ratio"].values()) > 0.9  # present in the body: every ratio kept
     assert audit["thinnest_member_cells"] >= 2.0
     # the load of each part, from its own forces object: they sum to the run's forces, and
     # the 0.3 m cube face-on takes more drag than the 20 mm bar beside it (frontal 0.09 m²

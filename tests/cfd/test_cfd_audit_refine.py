@@ -232,6 +232,8 @@ def test_a_lost_kind_passes_after_the_automatic_refinement_and_it_is_recorded(
     assert step["round"] == 1
     # 0.57 of a cell wide at level 3: dropped; 1.13 cells at level 4: kept
     assert step["ratios_before"]["area"] < AUDIT_MIN_RATIO and step["verdict_before"] != "ok"
+    assert step["ratios_before"]["kept_area"] < AUDIT_MIN_RATIO  # not in the body either
+    assert step["ratios_after"]["kept_area"] >= AUDIT_MIN_RATIO
     after = step["ratios_after"]
     assert min(after["area"], after["x"], after["y"], after["z"]) >= AUDIT_MIN_RATIO
     assert step["verdict_after"] == "ok"
