@@ -292,6 +292,7 @@ def cfd_numerics(records, fid: Fidelity, campaign_dir: Path) -> CfdNumerics:
             kept = (
                 "area_ratio",
                 "frontal_ratio",
+                "kept_ratio",  # present in the meshed body: what "lost" is judged by
                 "inflation_ratio",
                 "lost",
                 "inflated",
