@@ -208,7 +208,8 @@ def member_thickness_m(tris: np.ndarray, kind_tris: np.ndarray) -> float:
 # (c²/8R, 0.1 c on a tube of R = 1.25 c) and snappy's snap tolerance; a member the
 # castellation dropped (less than about a cell thick) has no face within half a cell but in a
 # band ≤ c/2 wide along the lines where it met another part, and a face of a neighbour a gap
-# away (the 12 mm gap of test_cfd_audit_inflation, 0.6 c) is farther than that
+# away (the 12 mm gap of test_cfd_audit_inflation, 0.6 c) is farther than that. The cost: a
+# band c/2 wide along the edges of a lost face that meets a kept one counts as present
 PRESENT_CELLS = 0.5
 PRESENT_NEIGHBOURS = 8  # wall faces whose distance is measured, per piece
 
