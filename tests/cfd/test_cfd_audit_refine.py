@@ -17,6 +17,7 @@ import json
 from pathlib import Path
 
 import pytest
+from test_cfd_audit_advice import AUDITED_VERBS  # the verbs whose runs are audited
 
 from rovhydro.cfd import (
     AUDIT_MIN_RATIO,
@@ -40,15 +41,6 @@ from rovhydro.spec import Fluid
 BAR_M, CUBE_M = 0.02, 0.3
 # mesh level 0 of a 0.75 m body: 0.266 × 0.75 m (LEVEL1_BACKGROUND_FRACTION) × √2 (level 1 → 0)
 BACKGROUND_M = 0.266 * 0.75 * 2**0.5
-# the verbs whose runs are audited (test_cfd_audit_advice.AUDITED_VERBS)
-AUDITED_VERBS = (
-    ("cfd", "run"),
-    ("campaign", "run"),
-    ("characterize",),
-    ("study", "dimensions"),
-    ("study", "payload"),
-    ("optimize", "run"),
-)
 
 
 @pytest.fixture(scope="module")
@@ -305,6 +297,24 @@ def test_the_message_gives_each_raised_kind_its_final_verdict():
     assert "cylinder from snappy level 3 to 4 (lost y → ok)" in _refinement_note(steps)
 
 
+def _checkmesh_refuses(monkeypatch, at_call: int) -> list:
+    """Make the runner's checkMesh verdict refuse the ``at_call``-th mesh of a run for
+    negative cells (the fault injected; the meshes stay real); returns the calls' cell counts."""
+    from rovhydro.cfd import _runner
+
+    real = _runner._check_mesh_usable
+    calls: list = []
+
+    def refusing(mesh, record, log):
+        calls.append(mesh.get("cells"))
+        if len(calls) == at_call:
+            raise _runner._Failure(RunStatus.MESH_FAILED, "checkMesh: negative cell volumes", log)
+        real(mesh, record, log)
+
+    monkeypatch.setattr(_runner, "_check_mesh_usable", refusing)
+    return calls
+
+
 @pytest.mark.slow
 def test_a_refined_mesh_that_checkmesh_refuses_names_the_refinement_and_the_first_refusal(
     tmp_path, thin_stl, openfoam, monkeypatch
@@ -314,18 +324,7 @@ def test_a_refined_mesh_that_checkmesh_refuses_names_the_refinement_and_the_firs
     not end with a bare "checkMesh: negative cell volumes": it names the refinement that made
     the mesh, why the mesh before it was refused, and options the verbs have. The broken
     second mesh is injected (the meshes are real: the bar case meshed twice)."""
-    from rovhydro.cfd import _runner
-
-    real = _runner._check_mesh_usable
-    calls = []
-
-    def second_is_broken(mesh, record, log):
-        calls.append(mesh.get("cells"))
-        if len(calls) == 2:
-            raise _runner._Failure(RunStatus.MESH_FAILED, "checkMesh: negative cell volumes", log)
-        real(mesh, record, log)
-
-    monkeypatch.setattr(_runner, "_check_mesh_usable", second_is_broken)
+    calls = _checkmesh_refuses(monkeypatch, at_call=2)
     case = tmp_path / "broken"
     write_body_case(case, _spec(), thin_stl)
     result = run_case(case, solve=False)
@@ -345,18 +344,7 @@ def test_a_layered_mesh_with_negative_cells_is_meshed_again_without_layers(
     ±z, 2026-12-24: 202 of them, 1 458 illegal faces; the same case meshed with
     ``addLayers false`` passed checkMesh). Such a mesh is meshed once more without layers,
     and the run says so. The first checkMesh refusal is injected (both meshings real)."""
-    from rovhydro.cfd import _runner
-
-    real = _runner._check_mesh_usable
-    calls = []
-
-    def first_is_broken(mesh, record, log):
-        calls.append(mesh.get("cells"))
-        if len(calls) == 1:
-            raise _runner._Failure(RunStatus.MESH_FAILED, "checkMesh: negative cell volumes", log)
-        real(mesh, record, log)
-
-    monkeypatch.setattr(_runner, "_check_mesh_usable", first_is_broken)
+    calls = _checkmesh_refuses(monkeypatch, at_call=1)
     spec = RunSpec.along(
         "+x", 1.0, Fluid(998.2, 1.0e-6), mesh_level=0, n_layers=1, refine_kind={"frame": 4},
         stopping=StoppingRule(0.01, 5, 10),
