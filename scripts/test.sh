@@ -12,7 +12,7 @@ python3 -m ruff check src tests
 python3 -m ruff format --check src tests
 python3 -m mypy
 wait "$kernels"
-# the tests run on every core (pytest-xdist); the tests that read one expensive session fixture
-# (a characterize of the example, the reference campaign) share a worker, so each is made once:
-# tests/conftest.py groups them. ROVHYDRO_TEST_WORKERS=0 runs them in this one process.
-python3 -m pytest -q -ra -n "${ROVHYDRO_TEST_WORKERS:-auto}" --dist loadgroup "$@"
+# the tests run on every core (pytest-xdist), each file on one worker, so a file's module
+# fixtures are made once (tests/conftest.py). ROVHYDRO_TEST_WORKERS=0 runs them in this one
+# process.
+python3 -m pytest -q -ra -n "${ROVHYDRO_TEST_WORKERS:-auto}" --dist loadfile "$@"

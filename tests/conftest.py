@@ -18,30 +18,12 @@ EXAMPLE = ROOT / "examples" / "sjtu-4500m-model.toml"
 EXAMPLE_ADDED_MASS = ROOT / "examples" / "sjtu-4500m-model.added_mass.json"
 TABLE6 = ROOT / "examples" / "data" / "seed001_table6.csv"
 
-# The session fixtures that cost a real run (a characterize of the example, a CFD campaign):
-# under pytest-xdist each worker would make its own, so every test that reads one is put in
-# that fixture's group and all of a group runs on one worker (scripts/test.sh: --dist
-# loadgroup). A test reading two is grouped by the first listed; every other test is grouped
-# by its file, so a module's own fixtures are made once too (as --dist loadfile).
-SHARED_RUNS = (
-    "example_characterized",
-    "characterized",
-    "example_estimate",
-    "measured",
-    "measured_reads",
-    "reference_campaign",
-)
-_GROUP_OF = {"characterized": "example_characterized", "measured_reads": "measured"}
-
-
-def pytest_collection_modifyitems(config, items) -> None:
-    for item in items:
-        for name in SHARED_RUNS:
-            if name in getattr(item, "fixturenames", ()):
-                item.add_marker(pytest.mark.xdist_group(_GROUP_OF.get(name, name)))
-                break
-        else:
-            item.add_marker(pytest.mark.xdist_group(item.nodeid.split("::")[0]))
+# pytest-xdist runs each test file on one worker (scripts/test.sh: --dist loadfile), so a
+# module's own fixtures are made once; a session fixture below is made once per worker that
+# runs a test reading it. (Until 2026-12-24 the suite asked for --dist loadgroup with a group
+# per shared fixture: pytest-xdist 3.8 writes the group into Item._nodeid, which pytest 9 no
+# longer reads, so the groups were ignored and one file's tests, and its module fixtures,
+# were spread over both workers and made on each.)
 
 
 @pytest.fixture(scope="session")

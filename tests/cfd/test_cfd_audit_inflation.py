@@ -35,7 +35,9 @@ RUN += ["--max-iterations", "100"]
 pytestmark = pytest.mark.slow
 
 
-@pytest.fixture(scope="module")
+# session scope, not module: under pytest-xdist a worker interleaves other files' tests,
+# and a module fixture is torn down and made again between them (it was, twice, in CI)
+@pytest.fixture(scope="session")
 def plate_stl(tmp_path_factory) -> Path:
     comps = [
         Box("block", "cuboid", Pose((0.0, 0.0, 0.0)), size_m=BLOCK_M),
@@ -61,7 +63,9 @@ def _cfd_run(stl: Path, out: Path, *extra: str) -> subprocess.CompletedProcess:
     return subprocess.run(command, capture_output=True, text=True, timeout=600)
 
 
-@pytest.fixture(scope="module")
+# session scope, not module: under pytest-xdist a worker interleaves other files' tests,
+# and a module fixture is torn down and made again between them (it was, twice, in CI)
+@pytest.fixture(scope="session")
 def refused(plate_stl, tmp_path_factory, openfoam):
     out = tmp_path_factory.mktemp("refused")
     # the audit's automatic refinement off: the mesh as written is what is checked here

@@ -49,19 +49,27 @@ def _no_thrusters(folder: Path) -> Path:
     return path
 
 
+# each vehicle's characterize, made once per worker: a parametrized fixture holds one value
+# at a time, and under pytest-xdist a worker interleaves other files' tests, so the module
+# fixture was torn down and made again between the two tests that read a vehicle (CI)
+_MADE: dict[str, tuple] = {}
+
+
 @pytest.fixture(scope="module", params=[*VEHICLES, "no-thrusters"])
 def run(request, tmp_path_factory):
     if request.param == "sjtu-4500m-model":  # the same run as other tests': made once
         done, out = request.getfixturevalue("example_characterized")
         return request.param, done, out
-    folder = tmp_path_factory.mktemp(request.param)
-    vehicle = (
-        _no_thrusters(folder)
-        if request.param == "no-thrusters"
-        else EXAMPLES / f"{request.param}.toml"
-    )
+    if request.param not in _MADE:
+        _MADE[request.param] = _made(request.param, tmp_path_factory)
+    return _MADE[request.param]
+
+
+def _made(name: str, tmp_path_factory) -> tuple:
+    folder = tmp_path_factory.mktemp(name)
+    vehicle = _no_thrusters(folder) if name == "no-thrusters" else EXAMPLES / f"{name}.toml"
     out = folder / "out"
-    return request.param, _characterize(vehicle, out), out
+    return name, _characterize(vehicle, out), out
 
 
 def test_the_corpus_holds_the_vehicles_of_the_issue():

@@ -27,7 +27,9 @@ ENV = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONHOM
 ENV["COLUMNS"] = "400"
 
 
-@pytest.fixture(scope="module")
+# session scope, not module: under pytest-xdist a worker interleaves other files' tests,
+# and a module fixture is torn down and made again between them (it was, twice, in CI)
+@pytest.fixture(scope="session")
 def fresh_env(tmp_path_factory) -> Path:
     env = tmp_path_factory.mktemp("fresh-venv") / "env"
     venv.EnvBuilder(with_pip=True, system_site_packages=False, clear=True).create(env)

@@ -69,7 +69,9 @@ position_m = [-0.05, 0.0, 0.065]
 TABLE10 = {1.0: (314.025, 299.645), 2.0: (1266.179, 1203.323), 3.0: (2834.825, 2752.384)}
 
 
-@pytest.fixture(scope="module")
+# session scope, not module: under pytest-xdist a worker interleaves other files' tests,
+# and a module fixture is torn down and made again between them (it was, twice, in CI)
+@pytest.fixture(scope="session")
 def payload_run(tmp_path_factory):
     import shutil
 
