@@ -89,7 +89,7 @@ ADVISED_MEMBER_CELLS = 2.0  # a refined kind's thinnest member: at least this ma
 # one cell short at a coarse grid level (skid=6 at level 1); a kind still refused after two
 # levels is lost by more than a resolution (a gap, a thin plate) and the user decides
 AUTO_REFINE_LEVELS = 2
-AUTO_REFINE_MAX_LEVEL = MAX_SURFACE_LEVEL  # as member-aware refinement; finer: --refine-kind
+AUTO_REFINE_MAX_LEVEL = MAX_REFINE_LEVEL  # as far as --refine-kind may go (member-aware stops at 6)
 
 _AXES = {"x": (1, 2), "y": (0, 2), "z": (0, 1)}  # projected coordinates seen along an axis
 # the thinnest member of a kind: this area-weighted percentile of the local wall thickness

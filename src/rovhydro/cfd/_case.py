@@ -386,6 +386,12 @@ def _snappy(
     n_given, expansion = layers
     p_geometry, p_surfaces, p_regions, p_features = _porous_snappy(plates, plate_levels or {})
     near = 0.25 * (plan.mesh_length_m or plan.flow_length_m)
+    base = _shell_base_level(levels)
+    shells = {  # a kind refined beyond the whole body's shell gets its own (distance_shells)
+        kind: {"type": "triSurfaceMesh", "name": f"shell_{kind}"}
+        for kind, level in levels.items()
+        if level > base
+    }
     regions = {
         kind: {"level": (level, level)} for kind, level in levels.items() if level != SURFACE_LEVEL
     }
@@ -395,15 +401,15 @@ def _snappy(
     }
     if regions:
         body["regions"] = regions
-    n_layers = layer_count(
-        n_given, expansion, first_cell, plan.background_cell_m / 2**SURFACE_LEVEL
-    )
+    h = plan.background_cell_m
+    n_layers = layer_count(n_given, expansion, first_cell, h / 2**SURFACE_LEVEL)
     return {
         "castellatedMesh": True,
         "snap": True,
         "addLayers": n_layers > 0,
         "geometry": {
             **({"body.stl": {"type": "triSurfaceMesh", "name": "body"}} if walls else {}),
+            **{f"{_region_file(kind)}.stl": entry for kind, entry in shells.items()},
             **p_geometry,
             "nearBody": {
                 "type": "searchableBox",
@@ -445,6 +451,18 @@ def _snappy(
             "resolveFeatureAngle": 30,
             "refinementRegions": {
                 "nearBody": {"mode": "inside", "levels": ((1e15, NEAR_LEVEL),)},
+                **(
+                    {"body": {"mode": "distance", "levels": distance_shells(base, h)}}
+                    if walls
+                    else {}
+                ),
+                **{
+                    entry["name"]: {
+                        "mode": "distance",
+                        "levels": distance_shells(levels[kind], h),
+                    }
+                    for kind, entry in shells.items()
+                },
                 "wake": {"mode": "inside", "levels": ((1e15, WAKE_LEVEL),)},
                 **{
                     f"wake{i}": {"mode": "inside", "levels": ((1e15, WAKE_LEVEL),)}
@@ -519,6 +537,26 @@ def _region_file(kind: str) -> str:
     return f"region_{kind}"
 
 
+def _shell_base_level(levels: dict[str, int]) -> int:
+    """The level the distance shell of the whole body refines to (:func:`distance_shells`):
+    the lowest of its kinds' (a kind set below :data:`SURFACE_LEVEL` by hand stays there)."""
+    return min(levels.values(), default=SURFACE_LEVEL)
+
+
+def distance_shells(level: int, background_m: float) -> tuple[tuple[float, int], ...]:
+    """The ``levels`` of a distance-mode refinement region that refines the cells along a
+    surface to snappy ``level``: ((d_L, L), …, (d_1, 1)) with d_k = background / 2^(k−1), one
+    cell of level k−1, more than the half-diagonal (√3/2 of it) of any cell the surface
+    passes through, so each such cell is refined whether or not a cell edge cuts the surface.
+
+    snappy's surface refinement starts only from cells whose edges the surface cuts
+    ("Number of intersected edges"); a body narrower than the background cell (SUBOFF's
+    0.508 m hull in 1.16 m cells, docs/cfd.md) is cut by none, and is never refined. Where
+    the surface refinement does start, its buffer of ``nCellsBetweenLevels`` (3) cells per
+    level reaches beyond every d_k, and the shells add no cell."""
+    return tuple((background_m / 2 ** (k - 1), k) for k in range(level, 0, -1))
+
+
 def _write_solid(tris: np.ndarray, kind: str, stem: Path) -> None:
     """One STL solid (its triangles (n, 3, 3) [m]) as ``stem.stl``."""
     stem.with_suffix(".stl").write_text(_solid_text(tris, kind), encoding="utf-8")
@@ -561,9 +599,11 @@ def _write_snappy(
     extract |= {f"{p.zone}.stl": _FEATURES for p in plates}
     if plates:
         extract[f"{JUNCTIONS}.stl"] = _FEATURES
+    base = _shell_base_level(levels)
     for kind, level in levels.items():
-        if level != SURFACE_LEVEL:
+        if level != SURFACE_LEVEL or level > base:
             _write_solid(solids[kind], kind, case / "constant" / "triSurface" / _region_file(kind))
+        if level != SURFACE_LEVEL:
             extract[f"{_region_file(kind)}.stl"] = _FEATURES
     write_foam(case / "system" / "surfaceFeatureExtractDict", extract)
     write_foam(
