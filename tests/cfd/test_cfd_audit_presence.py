@@ -62,3 +62,29 @@ def test_a_face_a_gap_away_is_not_the_surface():
     assert kept_ratios(KIND, _rect(0.0, 1.0, z=0.6 * CELL_M), CELL_M)["area"] == 0.0
     assert kept_ratios(KIND, _rect(0.0, 1.0, z=0.4 * CELL_M), CELL_M)["area"] == 1.0
     assert kept_ratios(KIND, np.zeros((0, 3, 3)), CELL_M)["z"] == 0.0  # no mesh at all
+
+
+def test_the_report_table_shows_what_the_verdict_is_judged_by():
+    # the first case's kind in the report's audit table: its own patch at 80 % of its area
+    # and z silhouette, kept whole in the meshed body, so "ok" — and the table says why
+    from rovhydro.characterize._audit_table import audit_table_rows
+
+    own, neighbour = _rect(0.0, 0.8), _rect(0.8, 1.0)
+    kept = kept_ratios(KIND, np.concatenate([own, neighbour]), CELL_M)
+    entry = {
+        "kept_ratio": kept,
+        "area_ratio": 0.8,
+        "frontal_ratio": {"x": 1.0, "y": 1.0, "z": 0.8},
+        "surface_level": 3,
+        "lost": [],
+        "inflated": [],
+    }
+    (row,) = audit_table_rows({"+x": {"status": "ok", "kinds": {"plate": entry}}})
+    assert (row["area_ratio"], row["frontal_ratio"]) == (0.8, 0.8)  # own patch
+    assert row["kept_area_ratio"] == pytest.approx(1.0)
+    assert row["kept_frontal_ratio"] == pytest.approx(1.0)
+    assert row["verdict"] == "ok"
+    # an audit written before the presence check: kept is its own patch
+    old = {k: v for k, v in entry.items() if k != "kept_ratio"}
+    (row,) = audit_table_rows({"+x": {"status": "ok", "kinds": {"plate": old}}})
+    assert (row["kept_area_ratio"], row["kept_frontal_ratio"]) == (0.8, 0.8)

@@ -12,10 +12,11 @@ from rovhydro.characterize import fidelity
 from rovhydro.characterize._forces import cfd_numerics
 
 
-def _record(label, nu, level, x, status=RunStatus.CONVERGED):
+def _record(label, nu, level, x, status=RunStatus.CONVERGED, mirror_of=None):
     ok = status.has_forces
     return SimpleNamespace(
         id=label,
+        mirror_of=mirror_of,
         label=label,
         nu=(*nu, 0.0, 0.0, 0.0),
         mesh_level=level,
@@ -71,3 +72,29 @@ def test_a_grid_level_whose_kind_the_audit_raised_is_named_in_its_study(tmp_path
     assert out.grid["+x"]["audit_refined"] == ["+x L1: skid 4 → 5"]
     assert "audit_refined" not in out.grid["-x"]  # absent when none (as identify reads it)
     assert out.audits["+x L1"]["audit_refinement"] == steps
+
+
+def test_a_mirrored_grid_level_carries_the_audit_of_the_run_it_mirrors(tmp_path):
+    """A mirrored run (``mirror=True``: −y from +y on a port/starboard-symmetric vehicle) has
+    no mesh and no audit of its own; its grid study names the refinement of the mesh it
+    mirrors, and its audit entry says whose it is."""
+    from rovhydro.cfd import write_audit
+
+    fid = fidelity("quick").with_overrides(directions=("+y", "-y"))
+    records = [
+        _record("+y", (0.0, 1.0, 0.0), 2, -100.0),
+        _record("+y L1", (0.0, 1.0, 0.0), 1, -104.0),
+        _record("-y", (0.0, -1.0, 0.0), 2, 100.0, mirror_of="+y"),
+        _record("-y L1", (0.0, -1.0, 0.0), 1, 104.0, mirror_of="+y L1"),
+    ]
+    steps = [{"kind": "frame", "from_level": 3, "to_level": 4, "verdict_before": "lost y"}]
+    for r in records[:2]:
+        audit = {"kinds": {}, "thinnest_member_cells": None, "status": "ok"}
+        audit["audit_refinement"] = steps if r.label == "+y L1" else []
+        (tmp_path / "runs" / r.id).mkdir(parents=True)
+        write_audit(tmp_path / "runs" / r.id, audit)
+    out = cfd_numerics(records, fid, tmp_path)
+    assert out.grid["-y"]["audit_refined"] == ["-y L1: frame 3 → 4"]
+    assert out.audits["-y L1"]["mirror_of"] == "+y L1"
+    assert out.audits["-y L1"]["audit_refinement"] == steps
+    assert "mirror_of" not in out.audits["+y L1"]

@@ -11,8 +11,9 @@ from rovhydro.identify import read_numerics
 def audit_table_rows(audits: dict[str, dict]) -> list[dict[str, Any]]:
     """Rows of the mesh audit table from ``numerics.json``'s ``audits`` ({run label: audit}).
 
-    Per run and kind: its snappy level, the meshed / STL area, the smallest silhouette ratio
-    (what was kept), the largest ratio of area and silhouettes (``inflation_ratio.max``: what
+    Per run and kind: its snappy level, the meshed / STL area and the smallest silhouette
+    ratio of its own patch, the same of the surface present in the meshed body on any patch
+    (``kept_ratio``: what was kept, what ``lost`` is judged by), the largest ratio of area and silhouettes (``inflation_ratio.max``: what
     was inflated), the thinnest member in cells, and the verdict: ``lost …`` / ``inflated …``
     naming the ratios that failed the run's threshold, ``accepted`` for a kind only the
     run's lowered threshold (``--audit-min-ratio``) let through, else ``ok``. Audits written
@@ -29,6 +30,9 @@ def audit_table_rows(audits: dict[str, dict]) -> list[dict[str, Any]]:
         for kind, k in a["kinds"].items():
             frontal = k["frontal_ratio"]
             ratios = [k["area_ratio"], *frontal.values()]
+            # what "lost" is judged by: the surface present in the meshed body, any patch
+            # (audits before the presence check: the kind's own patch)
+            kept = k.get("kept_ratio") or {"area": k["area_ratio"], **frontal}
             inflation = (k.get("inflation_ratio") or {}).get("max", max(ratios))
             verdict = [f"lost {', '.join(k['lost'])}"] if k.get("lost") else []
             verdict += [f"inflated {', '.join(k['inflated'])}"] if k.get("inflated") else []
@@ -50,6 +54,8 @@ def audit_table_rows(audits: dict[str, dict]) -> list[dict[str, Any]]:
                     "raised_from": None if first is None else first["from_level"],
                     "area_ratio": k["area_ratio"],
                     "frontal_ratio": min(frontal.values()),
+                    "kept_area_ratio": kept["area"],
+                    "kept_frontal_ratio": min(v for a, v in kept.items() if a != "area"),
                     "inflation_ratio": inflation,
                     "member_cells": k.get("member_cells"),
                     "verdict": "; ".join(verdict),

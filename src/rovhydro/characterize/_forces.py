@@ -142,11 +142,13 @@ def write_cfd_forces(
     stl_path: Path,
     executor,
     on_progress: Callable | None = None,
+    retry_failed: bool = False,
 ) -> StageOutput:
     """Run (or resume) the fidelity's campaign on ``stl_path`` → ``forces.csv``.
 
     ``executor`` is a ``rovhydro.campaign`` LocalExecutor or DaskExecutor; ``on_progress``
-    receives its ``CampaignProgress`` after every event.
+    receives its ``CampaignProgress`` after every event; ``retry_failed``: the stored runs
+    that failed (any failure status) are run again, as ``campaign run --retry-failed``.
     """
     from rovhydro.campaign import openfoam_version, records_force_table, run_session
 
@@ -158,6 +160,7 @@ def write_cfd_forces(
         template,
         executor,
         mirror=True,
+        retry_failed=retry_failed,
         on_progress=on_progress,
     )
     plan, final = session.plan, session.counts
@@ -285,8 +288,10 @@ def cfd_numerics(records, fid: Fidelity, campaign_dir: Path) -> CfdNumerics:
         runs_table(records), fid.directions, fid.speeds_m_s[0], fid.mesh_level, check
     )
     out["audits"] = {}
+    label_of = {r.id: r.label for r in records}
     for r in records:
-        audit = campaign_dir / "runs" / r.id / AUDIT_JSON
+        # a mirrored run has no mesh of its own: the audit of the run it mirrors
+        audit = campaign_dir / "runs" / (r.mirror_of or r.id) / AUDIT_JSON
         if audit.is_file():
             data = read_mesh_audit(audit)
             kept = (
@@ -312,6 +317,8 @@ def cfd_numerics(records, fid: Fidelity, campaign_dir: Path) -> CfdNumerics:
                     k: {key: v[key] for key in kept if key in v} for k, v in data.kinds.items()
                 },
             }
+            if r.mirror_of is not None:
+                out["audits"][r.label]["mirror_of"] = label_of.get(r.mirror_of, r.mirror_of)
     # a grid study whose level had a kind raised by the audit's automatic refinement is not
     # one refinement ratio at that kind: named in the study (docs/cfd.md); absent when none,
     # so the record equals the one `identify --numerics-from-runs` reads off an export

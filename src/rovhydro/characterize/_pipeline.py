@@ -227,6 +227,7 @@ def characterize(
     executor=None,
     progress: StageProgress | None = None,
     maneuvers: str | None = None,
+    retry_failed: bool = False,
 ) -> Characterization:
     """Run (or resume) every stage of a characterization into ``out_dir``.
 
@@ -248,6 +249,9 @@ def characterize(
         message)``, when it has that method, for a stage that failed or was skipped).
     maneuvers : the scenario set of the maneuvers (``vehicle`` or ``seed-000``; default: the
         vehicle's ``maneuvers``).
+    retry_failed : the CFD campaign's stored runs that failed (any failure status) are run
+        again, its finished runs kept (``campaign run --retry-failed``); the forces stage and
+        those after it are computed again.
 
     A stage that fails does not stop the run: it is recorded as failed with its message, the
     stages that need its outputs are skipped, and the report stage still writes report.html,
@@ -296,8 +300,11 @@ def characterize(
         if tell is not None:
             tell(name, state, message)
 
-    def stage(name: str, inputs, compute, total: int | None = 1, needs=()) -> StageRecord | None:
-        """Run stage ``name`` (``inputs``: a dict or a function making it), or record why not."""
+    def stage(
+        name: str, inputs, compute, total: int | None = 1, needs=(), again: str = ""
+    ) -> StageRecord | None:
+        """Run stage ``name`` (``inputs``: a dict or a function making it), or record why not;
+        ``again``: why it is computed again even if its inputs are those of its record."""
         blocked = next((n for n in needs if status.get(n, {}).get("status") != "ok"), None)
         if blocked is not None:
             not_run(
@@ -312,7 +319,7 @@ def characterize(
             code = codes[name]
             # an output edited or broken by hand may have been read by every later stage
             first = next((r for r in records if r.recomputed_because), None)
-            force = f"it follows stage {first.name}, which was recomputed" if first else ""
+            force = f"it follows stage {first.name}, which was recomputed" if first else again
             made = inputs() if callable(inputs) else inputs
             record = run_stage(
                 out_dir, name, {"rovhydro": version, "code": code, **made}, compute, force=force
@@ -377,9 +384,15 @@ def characterize(
                 "settings": settings,
                 "runs": [(r.kind, r.label, r.nu, r.mesh_level) for r in runs],
             },
-            lambda: write_cfd_forces(vehicle, out_dir, fid, stl, executor, on_campaign),
+            lambda: write_cfd_forces(
+                vehicle, out_dir, fid, stl, executor, on_campaign, retry_failed=retry_failed
+            ),
             total=len(runs),
             needs=("geometry",),
+            # the finished runs are kept (the campaign's store); the failed ones run again
+            again="--retry-failed: the campaign's failed runs are run again"
+            if retry_failed
+            else "",
         )
     else:
         stage(

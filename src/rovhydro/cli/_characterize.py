@@ -41,6 +41,9 @@ def characterize(
         None, "--maneuvers", help="vehicle (sized to its thrusters) | seed-000 (1500 N, 50 N·m)"
     ),
     force: ForceOption = False,
+    retry_failed: bool = typer.Option(
+        False, "--retry-failed", help="run the CFD campaign's failed runs again (resume)"
+    ),
     executor: ExecutorOptions = EXECUTOR,
 ) -> None:
     """Characterize a vehicle: shape and mass in, maneuvering model and report out.
@@ -84,6 +87,7 @@ def characterize(
             executor=chosen,
             progress=_stage_bars(bars),
             maneuvers=maneuvers,
+            retry_failed=retry_failed,
         )
     _say(*result_lines(result, out, experiment))
     if result.missing_primary:  # no coefficients or no model: the run did not do its job
