@@ -13,11 +13,10 @@ import json
 
 import numpy as np
 import pytest
+from cfd_box import mesh_only_spec
 
 from rovhydro.cfd import (
-    RunSpec,
     RunStatus,
-    StoppingRule,
     projected_area,
     read_forces,
     run_case,
@@ -27,7 +26,6 @@ from rovhydro.cfd import (
     write_body_case,
 )
 from rovhydro.geometry import Box, Pose, build_surface, stl_ascii
-from rovhydro.spec import Fluid
 
 BAR_M = 0.02
 CUBE_M = 0.3
@@ -46,16 +44,7 @@ def thin_stl(tmp_path_factory):
 
 
 def _spec(member_cells=None, **more):
-    return RunSpec.along(
-        "+x",
-        1.0,
-        Fluid(998.2, 1.0e-6),
-        mesh_level=0,
-        n_layers=0,
-        member_cells=member_cells,
-        stopping=StoppingRule(0.01, 5, 10),
-        **more,
-    )
+    return mesh_only_spec(member_cells=member_cells, **more)
 
 
 def test_stl_geometry_of_the_audit_against_hand_values(thin_stl):

@@ -17,6 +17,7 @@ import json
 from pathlib import Path
 
 import pytest
+from cfd_box import mesh_only_spec
 from test_cfd_audit_advice import AUDITED_VERBS  # the verbs whose runs are audited
 
 from rovhydro.cfd import (
@@ -54,16 +55,7 @@ def thin_stl(tmp_path_factory) -> Path:
     return path
 
 
-def _spec(**more) -> RunSpec:
-    return RunSpec.along(
-        "+x",
-        1.0,
-        Fluid(998.2, 1.0e-6),
-        mesh_level=0,
-        n_layers=0,
-        stopping=StoppingRule(0.01, 5, 10),
-        **more,
-    )
+_spec = mesh_only_spec
 
 
 _MESHING = ("system/snappyHexMeshDict", "system/surfaceFeatureExtractDict")

@@ -20,19 +20,17 @@ import math
 import re
 
 import pytest
+from cfd_box import mesh_only_spec
 from foamlib import FoamFile
 
 from rovhydro.cfd import (
     AUDIT_MIN_RATIO,
-    RunSpec,
     RunStatus,
-    StoppingRule,
     run_case,
     write_body_case,
 )
 from rovhydro.cfd._case import distance_shells
 from rovhydro.geometry import Pose, SuboffHull, build_surface, stl_ascii
-from rovhydro.spec import Fluid
 
 LENGTH_M = 1.0
 RADIUS_M = 0.5 * 0.508 / 4.3561 * LENGTH_M  # SUBOFF: D = 0.508 m at L_OA = 4.3561 m
@@ -55,14 +53,7 @@ def test_a_body_no_background_edge_cuts_is_meshed_and_passes_the_audit(tmp_path,
     stl = tmp_path / "slender.stl"
     hull = SuboffHull("hull", "hull", Pose((LENGTH_M / 2, 0.0, 0.0)), length_m=LENGTH_M)
     stl.write_text(stl_ascii(build_surface([hull])), encoding="utf-8")
-    spec = RunSpec.along(
-        "+x",
-        1.0,
-        Fluid(998.2, 1.0e-6),
-        mesh_level=0,
-        n_layers=0,
-        stopping=StoppingRule(0.01, 5, 10),
-    )
+    spec = mesh_only_spec()
     case = tmp_path / "case"
     record = write_body_case(case, spec, stl)
     assert record["mesh"]["background_cell_m"] == pytest.approx(BACKGROUND_M, rel=1e-3)

@@ -27,6 +27,18 @@ def _record(label, nu, level, x, status=RunStatus.CONVERGED, mirror_of=None):
     )
 
 
+def _write_audits(folder, records, steps, raised_label):
+    """An ok audit in each run folder of ``records``, ``steps`` the refinement of the one
+    labelled ``raised_label``."""
+    from rovhydro.cfd import write_audit
+
+    for r in records:
+        audit = {"kinds": {}, "thinnest_member_cells": None, "status": "ok"}
+        audit["audit_refinement"] = steps if r.label == raised_label else []
+        (folder / "runs" / r.id).mkdir(parents=True)
+        write_audit(folder / "runs" / r.id, audit)
+
+
 def test_grid_study_per_direction_and_the_rescaling_check(tmp_path):
     fid = fidelity("quick").with_overrides(directions=("+x", "-x"))
     records = [
@@ -53,7 +65,6 @@ def test_a_grid_level_whose_kind_the_audit_raised_is_named_in_its_study(tmp_path
     """The audit's automatic refinement (docs/cfd.md): a coarse grid level meshed with the
     skid one snappy level up is not one refinement ratio from the others at the skid; the
     direction's study names it, and only it."""
-    from rovhydro.cfd import write_audit
 
     fid = fidelity("quick").with_overrides(directions=("+x", "-x"))
     records = [
@@ -63,11 +74,7 @@ def test_a_grid_level_whose_kind_the_audit_raised_is_named_in_its_study(tmp_path
         _record("-x", (-1.0, 0.0, 0.0), 2, 90.0),
     ]
     steps = [{"kind": "skid", "from_level": 4, "to_level": 5, "verdict_before": "lost x"}]
-    for r in records:
-        audit = {"kinds": {}, "thinnest_member_cells": None, "status": "ok"}
-        audit["audit_refinement"] = steps if r.label == "+x L1" else []
-        (tmp_path / "runs" / r.id).mkdir(parents=True)
-        write_audit(tmp_path / "runs" / r.id, audit)
+    _write_audits(tmp_path, records, steps, "+x L1")
     out = cfd_numerics(records, fid, tmp_path)
     assert out.grid["+x"]["audit_refined"] == ["+x L1: skid 4 → 5"]
     assert "audit_refined" not in out.grid["-x"]  # absent when none (as identify reads it)
@@ -78,7 +85,6 @@ def test_a_mirrored_grid_level_carries_the_audit_of_the_run_it_mirrors(tmp_path)
     """A mirrored run (``mirror=True``: −y from +y on a port/starboard-symmetric vehicle) has
     no mesh and no audit of its own; its grid study names the refinement of the mesh it
     mirrors, and its audit entry says whose it is."""
-    from rovhydro.cfd import write_audit
 
     fid = fidelity("quick").with_overrides(directions=("+y", "-y"))
     records = [
@@ -88,11 +94,7 @@ def test_a_mirrored_grid_level_carries_the_audit_of_the_run_it_mirrors(tmp_path)
         _record("-y L1", (0.0, -1.0, 0.0), 1, 104.0, mirror_of="+y L1"),
     ]
     steps = [{"kind": "frame", "from_level": 3, "to_level": 4, "verdict_before": "lost y"}]
-    for r in records[:2]:
-        audit = {"kinds": {}, "thinnest_member_cells": None, "status": "ok"}
-        audit["audit_refinement"] = steps if r.label == "+y L1" else []
-        (tmp_path / "runs" / r.id).mkdir(parents=True)
-        write_audit(tmp_path / "runs" / r.id, audit)
+    _write_audits(tmp_path, records[:2], steps, "+y L1")
     out = cfd_numerics(records, fid, tmp_path)
     assert out.grid["-y"]["audit_refined"] == ["-y L1: frame 3 → 4"]
     assert out.audits["-y L1"]["mirror_of"] == "+y L1"
