@@ -164,6 +164,22 @@ def test_an_optimum_on_a_corner_of_the_bounds_is_not_evaluated_twice():
     assert gaps.min() >= 1e-3, gaps.min()
 
 
+def test_the_expected_improvement_rule_stops_on_a_found_corner_optimum():
+    """The same plane with ``ei_stop``: once the corner is found, the surrogate expects less
+    than 0.1 % of the best value from any new point, and the search stops before the budget,
+    saying why; with the rule off it spends every evaluation."""
+    plane = Counted(lambda p: 10.0 - p["a"] - 0.5 * p["b"])
+    stopped = minimize_sequential(plane, SQUARE, budget=30, seed=1, ei_stop=1e-3)
+    assert stopped.best_value == pytest.approx(7.0, abs=0.05)  # 10 − 2 − 0.5·2
+    assert len(stopped.evaluations) < 30
+    assert stopped.stop_reason is not None and "expected improvement" in stopped.stop_reason
+    assert stopped.to_dict()["stop_reason"] == stopped.stop_reason
+    spent = minimize_sequential(Counted(plane.function), SQUARE, budget=30, seed=1)
+    assert len(spent.evaluations) == 30 and spent.stop_reason is None
+    with pytest.raises(ValueError, match="ei_stop"):
+        minimize_sequential(plane.function, SQUARE, budget=3, ei_stop=0.0)
+
+
 def test_journal_entries_outside_the_space_are_never_the_optimum(tmp_path):
     cheat = {"params": {"chamfer_deg": 27.5, "arc_mm": 290.0}, "value": 0.0, "phase": "initial"}
     (tmp_path / JOURNAL_NAME).write_text(json.dumps(cheat) + "\n")

@@ -76,6 +76,11 @@ def run(
         None, "--n-initial", min=1, help="Latin-hypercube points first (default max(4, 2d+2))"
     ),
     seed: int = typer.Option(0, "--seed", help="Seed of the search."),
+    ei_stop: float | None = typer.Option(
+        None,
+        "--ei-stop",
+        help="stop when the expected improvement is below this fraction of the best (0.001)",
+    ),
     wake: bool = typer.Option(True, "--wake/--no-wake", help="foamToVTK output, wake slices"),
     wake_planes: WakePlanesOption = None,
     progress: ProgressOption = True,
@@ -112,6 +117,7 @@ def run(
             max_cb_shift_m=max_cb_shift_m,
             n_initial=n_initial,
             seed=seed,
+            ei_stop=ei_stop,
             **cfd.runs(),
             progress=report,
         )

@@ -68,6 +68,7 @@ class OptimizationResult:
     n_reused: int
     journal: Path | None = None
     n_stale: int = 0
+    stop_reason: str | None = None  # why it stopped before the budget (None: budget spent)
 
     @property
     def best_params(self) -> dict[str, float]:
@@ -87,6 +88,7 @@ class OptimizationResult:
             "n_calls": self.n_calls,
             "n_reused": self.n_reused,
             "n_stale": self.n_stale,
+            "stop_reason": self.stop_reason,
             "parameters": [
                 {"name": p.name, "lower": p.lower, "upper": p.upper} for p in self.space.parameters
             ],
@@ -123,6 +125,7 @@ def minimize_sequential(
     xi: float = 0.0,
     progress: Callable[[Evaluation], None] | None = None,
     fingerprint: str | None = None,
+    ei_stop: float | None = None,
 ) -> OptimizationResult:
     """Minimise ``objective`` over ``space`` with at most ``budget`` evaluations.
 
@@ -144,6 +147,11 @@ def minimize_sequential(
         reused — a journal is a cache of *this* objective, and the vehicle or settings may have
         changed between two runs into one folder (counted in ``n_stale``). None: every entry
         of the journal is taken as this objective's.
+    ei_stop : stop before the budget when the surrogate's best candidate expects to improve
+        on the best value by less than this fraction of it, |EI| < ei_stop · |best| [-] (e.g.
+        0.001: a next evaluation is expected to gain under 0.1 %; Jones et al. 1998 stop EGO
+        on EI below 1 % of the current best); None: spend the budget. The reason is the
+        result's ``stop_reason``.
 
     Returns
     -------
@@ -152,6 +160,10 @@ def minimize_sequential(
     """
     if int(budget) != budget or budget < 1:
         raise ValueError(f"budget: must be a positive integer, got {budget!r}")
+    if ei_stop is not None and not (math.isfinite(ei_stop) and ei_stop > 0):
+        raise ValueError(
+            f"ei_stop (--ei-stop): give a positive fraction (e.g. 0.001), got {ei_stop!r}"
+        )
     d = space.dimension
     n_initial = min(budget, max(4, 2 * d + 2) if n_initial is None else int(n_initial))
     if n_initial < 1:
@@ -189,6 +201,7 @@ def minimize_sequential(
             break
         if parameter_key(params, space.names) not in seen:
             evaluate(params, INITIAL)
+    stop_reason = None
     while len(history) < budget:
         ok = [e for e in history if e.value is not None]
         u_done = np.array([space.to_unit(e.params) for e in history])
@@ -201,10 +214,20 @@ def minimize_sequential(
             candidate = _propose(
                 space, gp, u_done, space.to_unit(best.params), _value(best), rng, xi
             )
+            if candidate is not None and ei_stop is not None:
+                mean, std = gp.predict(candidate[None, :])
+                ei = float(expected_improvement(mean, std, _value(best), xi * gp.y_scale)[0])
+                if ei < ei_stop * abs(_value(best)):
+                    stop_reason = (
+                        f"expected improvement {ei:.3g} below {ei_stop:g} of the best value "
+                        f"{_value(best):.6g} after {len(history)} evaluations"
+                    )
+                    break
         if candidate is None:
+            stop_reason = "no feasible candidate that repeats no evaluation"
             break
         evaluate(space.from_unit(candidate), SURROGATE)
-    return _result(space, history, n_calls, n_reused, journal, seed, n_stale)
+    return _result(space, history, n_calls, n_reused, journal, seed, n_stale, stop_reason)
 
 
 def _from_journal(
@@ -344,7 +367,9 @@ def _surrogate(space: DesignSpace, history: list[Evaluation], seed: int) -> Gaus
     )
 
 
-def _result(space, history, n_calls, n_reused, journal, seed, n_stale=0) -> OptimizationResult:
+def _result(
+    space, history, n_calls, n_reused, journal, seed, n_stale=0, stop_reason=None
+) -> OptimizationResult:
     ok = [e for e in history if e.value is not None]
     if not ok:
         raise ValueError(
@@ -361,4 +386,5 @@ def _result(space, history, n_calls, n_reused, journal, seed, n_stale=0) -> Opti
         n_reused=n_reused,
         journal=None if journal is None else journal.path,
         n_stale=n_stale,
+        stop_reason=stop_reason,
     )

@@ -164,6 +164,7 @@ def run_study(
     timeout_s: float | None = None,
     poll_s: float = 1.0,
     progress: Callable[[Evaluation], None] | None = None,
+    ei_stop: float | None = None,
 ) -> Study:
     """Optimise the vehicle's geometry parameters against CFD drag; compare with the baseline.
 
@@ -181,6 +182,8 @@ def run_study(
     max_buoyancy_loss : limit on the buoyancy-volume loss, fraction of the baseline [-].
     max_cb_shift_m : limit on the shift of the centre of buoyancy [m].
     run_one, executor, timeout_s, poll_s : campaign settings (tests swap ``run_one``).
+    ei_stop : stop before the budget when the expected improvement falls below this fraction
+        of the best value (:func:`minimize_sequential`); None: spend the budget.
     """
     out = Path(out)
     whole = geometry_mapping(vehicle.geometry) if vehicle.geometry is not None else None
@@ -216,6 +219,7 @@ def run_study(
         folder=out,
         seed=seed,
         progress=progress,
+        ei_stop=ei_stop,
         fingerprint=objective_fingerprint(
             vehicle, model_geometry, model.template, objective, speeds
         ),
