@@ -46,6 +46,14 @@ def test_cells_across_mesh_the_member_at_d_over_n(tmp_path):
     # no refinement anywhere: the member sees the background cell only
     snappy = (tmp_path / "l" / "case" / "system" / "snappyHexMeshDict").read_text()
     assert "level (3 3)" not in snappy and "levels ((1e+15 2))" not in snappy
+    from foamlib import FoamFile
+
+    regions = FoamFile(tmp_path / "l" / "case" / "system" / "snappyHexMeshDict")[
+        "castellatedMeshControls", "refinementRegions"
+    ]
+    assert "body" in regions  # the distance shells along the surface too (docs/cfd.md)
+    levels = {name: [int(lv) for _, lv in regions[name]["levels"]] for name in regions}
+    assert all(lv == 0 for each in levels.values() for lv in each), levels
     # four separate bars at y = ±0.2, ±0.6 m (pitch 4 D)
     from rovhydro.geometry import read_stl
 

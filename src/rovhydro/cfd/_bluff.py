@@ -353,13 +353,15 @@ def write_bluff_case(
 
 
 def _uniform_mesh(snappy_dict: Path) -> None:
-    """No refinement anywhere (features, surface, near-body and wake boxes at level 0): the
+    """No refinement anywhere (features, surface, near-body and wake boxes, the distance
+    shells along the surface at level 0): the
     member meshed at the background cell, the ``cells_across`` of the module docstring (the
     vehicle's bars see no finer cells than their own surface level either)."""
     text = snappy_dict.read_text(encoding="utf-8")
     text = re.sub(r"level \(\d+ \d+\);", "level (0 0);", text)
     text = re.sub(r"(file \"[^\"]+\.eMesh\";\s*level) \d+;", r"\1 0;", text)
-    text = re.sub(r"levels \(\(1e\+15 \d+\)\);", "levels ((1e+15 0));", text)
+    # every refinement region, boxes and the distance shells along the surface alike
+    text = re.sub(r"levels \((?:\s*\([^()]*\))+\s*\);", "levels ((1e+15 0));", text)
     snappy_dict.write_text(text, encoding="utf-8")
 
 
