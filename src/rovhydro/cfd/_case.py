@@ -553,7 +553,8 @@ def distance_shells(level: int, background_m: float) -> tuple[tuple[float, int],
     ("Number of intersected edges"); a body narrower than the background cell (SUBOFF's
     0.508 m hull in 1.16 m cells, docs/cfd.md) is cut by none, and is never refined. Where
     the surface refinement does start, its buffer of ``nCellsBetweenLevels`` (3) cells per
-    level reaches beyond every d_k, and the shells add no cell."""
+    level reaches beyond most of every d_k, and the shells add few cells (the corpus: −1 to
+    +2 %; +15 % on SUBOFF at level 2, whose hull was partly unrefined before)."""
     return tuple((background_m / 2 ** (k - 1), k) for k in range(level, 0, -1))
 
 
