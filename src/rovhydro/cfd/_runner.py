@@ -522,11 +522,7 @@ def run_case(
         result.timings_s["meshing"] = time.monotonic() - start
         _porous_coefficients(case, record, result.mesh_audit)
         if not solve:
-            result.message = "meshed, not solved" + _refinement_note(
-                result.audit_refinement, result.mesh_audit
-            )
-            if result.layers_dropped is not None:
-                result.message += f"; {result.layers_dropped}"
+            result.message = "meshed, not solved" + _meshing_notes(result)
             return result
         entry = None if reused is None or mesh_store is None else Path(mesh_store) / reused[0]
         if entry is not None and warm_start and n_procs == 1:
@@ -618,9 +614,7 @@ def run_case(
             )
         if result.warm_start_from is not None:
             result.message += f"; started from the solution of {result.warm_start_from}"
-        result.message += _refinement_note(result.audit_refinement, result.mesh_audit)
-        if result.layers_dropped is not None:
-            result.message += f"; {result.layers_dropped}"
+        result.message += _meshing_notes(result)
         result.log_tail = log_tail(log, 10)
     except _Failure as failure:
         result.status, result.message, result.log_tail = (
@@ -791,6 +785,13 @@ def _verdict(entry: dict) -> str:
     parts = [f"lost {', '.join(entry['lost'])}"] if entry.get("lost") else []
     parts += [f"inflated {', '.join(entry['inflated'])}"] if entry.get("inflated") else []
     return "; ".join(parts) or "ok"
+
+
+def _meshing_notes(result: RunResult) -> str:
+    """What the meshing did beyond the case as written, for a run's message: the audit's
+    automatic refinement (:func:`_refinement_note`) and the wall layers dropped."""
+    note = _refinement_note(result.audit_refinement, result.mesh_audit)
+    return note + ("" if result.layers_dropped is None else f"; {result.layers_dropped}")
 
 
 def _refinement_note(steps: list[dict], audit: dict | None = None) -> str:
