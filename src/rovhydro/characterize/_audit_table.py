@@ -13,8 +13,9 @@ def audit_table_rows(audits: dict[str, dict]) -> list[dict[str, Any]]:
 
     Per run and kind: its snappy level, the meshed / STL area and the smallest silhouette
     ratio of its own patch, the same of the surface present in the meshed body on any patch
-    (``kept_ratio``: what was kept, what ``lost`` is judged by), the largest ratio of area and silhouettes (``inflation_ratio.max``: what
-    was inflated), the thinnest member in cells, and the verdict: ``lost …`` / ``inflated …``
+    (``kept_ratio``: what was kept, what ``lost`` is judged by), the largest ratio of area
+    and silhouettes (``inflation_ratio.max``: what was inflated), the thinnest member in
+    cells, and the verdict: ``lost …`` / ``inflated …``
     naming the ratios that failed the run's threshold, ``accepted`` for a kind only the
     run's lowered threshold (``--audit-min-ratio``) let through, else ``ok``. Audits written
     before the inflation check (no ``inflation_ratio``) get it from their ratios. A kind the

@@ -79,7 +79,7 @@ def study_lines(study: Any, files: dict[str, str]) -> list[str]:
         f"({result.n_calls} new evaluations, {result.n_reused} from the journal, "
         f"{study.n_cfd_runs} CFD runs in the store)"
     ]
-    if getattr(result, "stop_reason", None):
+    if result.stop_reason:
         lines.append(f"stopped before the budget: {result.stop_reason}")
     if result.n_stale:
         lines.append(

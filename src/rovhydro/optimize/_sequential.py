@@ -211,18 +211,15 @@ def minimize_sequential(
         else:
             gp = _surrogate(space, history, seed)
             best = min(ok, key=_value)
-            candidate = _propose(
+            candidate, ei = _propose(
                 space, gp, u_done, space.to_unit(best.params), _value(best), rng, xi
             )
-            if candidate is not None and ei_stop is not None:
-                mean, std = gp.predict(candidate[None, :])
-                ei = float(expected_improvement(mean, std, _value(best), xi * gp.y_scale)[0])
-                if ei < ei_stop * abs(_value(best)):
-                    stop_reason = (
-                        f"expected improvement {ei:.3g} below {ei_stop:g} of the best value "
-                        f"{_value(best):.6g} after {len(history)} evaluations"
-                    )
-                    break
+            if candidate is not None and ei_stop is not None and ei < ei_stop * abs(_value(best)):
+                stop_reason = (
+                    f"expected improvement {ei:.3g} below {ei_stop:g} of the best value "
+                    f"{_value(best):.6g} after {len(history)} evaluations"
+                )
+                break
         if candidate is None:
             stop_reason = "no feasible candidate that repeats no evaluation"
             break
@@ -295,8 +292,9 @@ def _propose(
     best: float,
     rng: np.random.Generator,
     xi: float,
-) -> np.ndarray | None:
-    """The feasible unit-cube point of largest expected improvement.
+) -> tuple[np.ndarray | None, float]:
+    """The feasible unit-cube point of largest expected improvement, and its expected
+    improvement (None, 0 when every candidate is infeasible or a repeat).
 
     EI is ranked over 1024 uniform points and 512 around the best point ``u_best``; the first
     feasible, non-repeated one in that order is refined by bounded truncated Newton. A
@@ -318,12 +316,13 @@ def _propose(
     order = np.argsort(-expected_improvement(mean, std, best, margin), kind="stable")
     start = _first_feasible(space, pool[order], u_done)
     if start is None:
-        return None
+        return None, 0.0
     local = minimize(neg_ei, start, method="TNC", bounds=[(0.0, 1.0)] * d, options={"maxfun": 100})
     refined = _pulled_back(space, start, np.clip(local.x, 0.0, 1.0))
-    if neg_ei(refined) < neg_ei(start) and _acceptable(space, refined, u_done):
-        return refined
-    return start
+    ei_refined, ei_start = -neg_ei(refined), -neg_ei(start)
+    if ei_refined > ei_start and _acceptable(space, refined, u_done):
+        return refined, ei_refined
+    return start, ei_start
 
 
 def _pulled_back(space: DesignSpace, inside: np.ndarray, target: np.ndarray) -> np.ndarray:
