@@ -121,12 +121,19 @@ def test_symmetry_check_of_a_surface():
     assert surface_is_symmetric(split.vertices, split.faces)  # but every point is on the surface
 
 
+def _code(**changed) -> dict:
+    from rovhydro.campaign import code_fingerprint
+
+    return {**code_fingerprint(), **changed}
+
+
 def test_run_id_changes_with_everything_that_changes_the_answer():
     fluid = Fluid.fresh(16)
     template = RunSpec((1.0, 0.0, 0.0), fluid, reference_point_m=(0.0, 0.0, 0.25))
     run = straight_line_matrix([1.0], ["+x"])[0]
     base = run_id(identity_record("a" * 64, run, template, "OpenFOAM 1912"))
     assert base == run_id(identity_record("a" * 64, run, template, "OpenFOAM 1912"))
+    assert base == run_id(identity_record("a" * 64, run, template, "OpenFOAM 1912", code=_code()))
     assert len(base) == 16
     variants = [
         identity_record("b" * 64, run, template, "OpenFOAM 1912"),
@@ -141,6 +148,10 @@ def test_run_id_changes_with_everything_that_changes_the_answer():
         ),
         identity_record("a" * 64, run, replace(template, n_layers=3), "OpenFOAM 1912"),
         identity_record("a" * 64, run, template, "OpenFOAM 2306"),
+        # the code that writes the case, and the code that runs it (a stale store's results
+        # are not brought back under new code: rovhydro.campaign._fingerprint)
+        identity_record("a" * 64, run, template, "OpenFOAM 1912", code=_code(case_writer="0")),
+        identity_record("a" * 64, run, template, "OpenFOAM 1912", code=_code(runner="0")),
     ]
     ids = {run_id(v) for v in variants}
     assert base not in ids and len(ids) == len(variants)

@@ -12,6 +12,7 @@ from ._cfd_adapter import RunTask, run_task
 from ._driver import CampaignPlan, CampaignProgress, PlannedRun, plan_campaign, run_campaign
 from ._executors import DaskExecutor, LocalExecutor, RunEvent
 from ._export import campaign_status, export_campaign, grid_study_solutions, records_force_table
+from ._fingerprint import code_fingerprint
 from ._grammar import executor_from_flags, parse_executor
 from ._identity import identity_record, openfoam_version, run_id
 from ._lock import CampaignBusyError
@@ -64,6 +65,7 @@ __all__ = [
     "grid_study_matrix",
     "grid_study_solutions",
     "identity_record",
+    "code_fingerprint",
     "matrix_from_mapping",
     "mirror_forces",
     "mirror_pairs",

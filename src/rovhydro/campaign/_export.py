@@ -19,7 +19,54 @@ from ._store import STORE_NAME, ResultStore, RunRecord
 QUANTITIES = tuple(FORCES)
 
 
-def records_force_table(records: Sequence[RunRecord], note: str) -> ForceTable:
+_CODE_KEYS = ("code", "rovhydro")  # the identity's code part (rovhydro.campaign._fingerprint)
+
+
+def _same_run(identity: dict) -> str:
+    """The identity without its code part: what two codes' runs of one case share."""
+    return json.dumps({k: v for k, v in identity.items() if k not in _CODE_KEYS}, sort_keys=True)
+
+
+def current_code_records(records: Sequence[RunRecord]) -> tuple[list[RunRecord], list[str]]:
+    """The records to export, and a note for each record computed by other code.
+
+    A folder resumed after a change to the case writer or the runner holds the same run twice
+    (its old id and the new one, :func:`rovhydro.campaign.code_fingerprint`): the run of this
+    code is kept and the other is named as superseded; a run only the other code computed is
+    kept, with a note that it is that code's (``campaign run`` computes it with this one)."""
+    from ._fingerprint import code_fingerprint
+
+    code = code_fingerprint()
+    current = {_same_run(r.identity) for r in records if r.identity.get("code") == code}
+    kept, notes = [], []
+    for r in records:
+        if r.identity.get("code") == code:
+            kept.append(r)
+        elif _same_run(r.identity) in current:
+            notes.append(
+                f"not exported: {r.id} {r.label}: computed by other code "
+                f"({_code_label(r.identity)}), superseded by the run of this code"
+            )
+        else:
+            kept.append(r)
+            notes.append(
+                f"{r.id} {r.label}: computed by other code ({_code_label(r.identity)}) than "
+                f"this rovhydro's ({_code_label({'code': code})}); `rovhydro campaign run` "
+                "computes it with this code"
+            )
+    return kept, notes
+
+
+def _code_label(identity: dict) -> str:
+    code = identity.get("code")
+    if not code:
+        return f"rovhydro {identity.get('rovhydro', '?')}, before the code fingerprint"
+    return f"case writer {code.get('case_writer')}, runner {code.get('runner')}"
+
+
+def records_force_table(
+    records: Sequence[RunRecord], note: str, code_notes: Sequence[str] = ()
+) -> ForceTable:
     """ForceTable (source ``cfd``) of the runs that finished with forces.
 
     Forces are about the runs' reference point in the body frame (the table's
@@ -74,6 +121,7 @@ def records_force_table(records: Sequence[RunRecord], note: str) -> ForceTable:
         notes=(
             note,
             *moved,
+            *code_notes,
             # a rotating run whose perforated plates were meshed solid (rovhydro.cfd's
             # porous_as_walls): its forces are those of solid plates
             *(f"{r.id} {r.label}: {r.message}" for r in usable if PLATE_AS_WALL in r.message),
@@ -119,7 +167,7 @@ def export_campaign(
     --parts`` corrects the steady method's bluff-body bias with.
     """
     with ResultStore(Path(directory) / STORE_NAME, create=False) as store:
-        records = store.records()
+        records, code_notes = current_code_records(store.records())
         if parts is not None:
             by_part = {
                 r.id: loads
@@ -140,7 +188,7 @@ def export_campaign(
     if grid_study:
         text = grid_study_solutions(records, quantity, refined)
     else:
-        text = force_table_text(records_force_table(records, EXPORT_NOTE))
+        text = force_table_text(records_force_table(records, EXPORT_NOTE, code_notes))
     write_atomic(out, text)
     return out
 

@@ -3,9 +3,12 @@
 The hash covers the surface (SHA-256 of the STL bytes), the run (kind, ν, mesh level), the
 case settings of the run specification (mesh settings, domain, layers, y+ target, wall
 treatment, solver, turbulence model and inlet turbulence, stopping rule, fluid, reference
-point), the OpenFOAM version, the rovhydro version (its case writer makes the dictionaries)
-and the decomposition (the number of ranks and the method change results at round-off). The
-same inputs give the same id on any machine.
+point), the OpenFOAM version, the code that makes the answer (``code``: the case writer's
+output on reference cases and the runner's code, :mod:`rovhydro.campaign._fingerprint`; the
+package version alone stays the same between releases) and the decomposition (the number of
+ranks and the method change results at round-off). The same inputs give the same id on any
+machine; a code change that writes other dictionaries or runs a case otherwise gives new ids,
+so a resumed store computes those runs again rather than reuse the old code's results.
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ from pathlib import Path
 from rovhydro import __version__
 from rovhydro.cfd import RunSpec, openfoam_environment
 
+from ._fingerprint import code_fingerprint
 from ._matrix import CampaignRun
 
 ID_LENGTH = 16  # hex digits of the SHA-256 kept as the run id
@@ -85,6 +89,7 @@ def identity_record(
     openfoam: str,
     shared_directions: tuple | None = None,
     porous: bool = False,
+    code: dict | None = None,
 ) -> dict:
     """Everything the run id is a hash of, as plain JSON-able data.
 
@@ -92,6 +97,7 @@ def identity_record(
     (:func:`shared_mesh_groups`); that mesh differs from the run's own, so does the id.
     ``porous``: the surface has perforated plates meshed as porous zones, which makes a pure
     rotation an SRF case (``rotation_method``; a surface without them: the ids as before).
+    ``code``: the code fingerprint (None: this code's, :func:`code_fingerprint`).
     """
     return {
         "surface_sha256": surface_sha256,
@@ -106,6 +112,7 @@ def identity_record(
         "settings": case_settings(template),
         "openfoam": openfoam,
         "rovhydro": __version__,
+        "code": dict(code) if code is not None else code_fingerprint(),
         "decomposition": {"n_procs": template.n_procs, "method": DECOMPOSITION_METHOD},
     }
 

@@ -51,6 +51,7 @@ from ._case import (
     write_plate_case,
 )
 from ._case_record import CASE_RECORD, CaseRecord, read_case_record
+from ._fingerprint import runner_fingerprint
 from ._forces import (
     ForceHistory,
     ForceStatistics,
@@ -234,6 +235,7 @@ __all__ = [
     "InletTurbulence",
     "OpenFoamNotFoundError",
     "RunResult",
+    "runner_fingerprint",
     "RunSpec",
     "RunStatus",
     "StoppingRule",

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from rovhydro.campaign import RunRecord, run_in_process_group
+from rovhydro.campaign import RunRecord, code_fingerprint, run_in_process_group
 from rovhydro.cfd import RunSpec
 from rovhydro.spec import Vehicle
 
@@ -238,14 +238,17 @@ def objective_fingerprint(
 ) -> str:
     """What one evaluation of the study depends on, hashed (SHA-256, 16 hex digits): the
     vehicle (its fluid, mass and geometry), the geometry optimised, the CFD settings, the
-    objective and the speeds. The journal reuses only entries with this fingerprint, so a
-    changed vehicle file or setting never brings back values of the old one."""
+    objective, the speeds and the code that writes and runs the cases
+    (:func:`rovhydro.campaign.code_fingerprint`). The journal reuses only entries with this
+    fingerprint, so a changed vehicle file, setting or case writer never brings back values
+    of the old one."""
     data = {
         "vehicle": vehicle.model_dump(mode="json"),
         "geometry": geometry,
         "template": template.as_dict(),
         "objective": objective,
         "speeds": [float(s) for s in speeds],
+        "code": code_fingerprint(),
     }
     text = json.dumps(data, sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:16]

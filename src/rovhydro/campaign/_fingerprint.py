@@ -1,0 +1,134 @@
+"""The code that makes a run's answer, fingerprinted: a stored result is reused only when the
+code that would compute it again is the code that computed it.
+
+Two parts, both hashed into every run id (:func:`rovhydro.campaign.identity_record`):
+
+- :func:`case_writer_fingerprint`: what rovhydro writes for OpenFOAM. Reference cases — a towed
+  run, a pure rotation (MRF) and a rotating arm of a two-kind surface, and a towed run and a
+  pure rotation (SRF) of a surface with a porous perforated plate — are written in a temporary
+  directory by the calls :func:`rovhydro.campaign.run_task` makes, and every file they hold
+  (dictionaries, fields, the surface, helper scripts) is hashed, with the temporary directory and
+  the Python interpreter replaced by placeholders. A change to a dictionary, a default, a
+  mesh plan or a boundary condition changes it; a refactor that writes the same files does not.
+- :func:`rovhydro.cfd.runner_fingerprint`: what ``run_case`` does with a case once written (the
+  audit's automatic refinement, the layer fallback, the retries, the force statistics), as the
+  hash of those modules' code without docstrings and comments.
+
+The package version is not enough: it stays the same across every change between releases,
+so a code change that moved the answer (e.g. the distance shells of the snappy refinement)
+would bring back a store's old results under the new code.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from rovhydro.cfd import RunSpec, write_body_case
+from rovhydro.spec import Fluid
+
+from ._matrix import CampaignRun
+
+FINGERPRINT_LENGTH = 16  # hex digits of the SHA-256 kept
+_CASE_RECORD = "rovhydro-case.json"  # the case record restates the spec and paths: not hashed
+_POROUS_SOLID = "porous:frame:0:beta=0.4"  # rovhydro.cfd._porous solid name, β = 0.4
+
+
+def _box(size, centre) -> tuple[np.ndarray, np.ndarray]:
+    """The 12 triangles of an axis-aligned box (outward normals), as (normals, triangles)."""
+    half, c = np.asarray(size, float) / 2.0, np.asarray(centre, float)
+    corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+    quads = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+    points = c + corners * half
+    tris = []
+    for a, b, cc, d in quads:
+        tris += [(points[a], points[b], points[cc]), (points[a], points[cc], points[d])]
+    triangles = np.array(tris)
+    normals = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
+    normals /= np.linalg.norm(normals, axis=1)[:, None]
+    outward = np.einsum("ij,ij->i", normals, triangles.mean(axis=1) - c) > 0
+    triangles[~outward] = triangles[~outward][:, ::-1]
+    normals[~outward] *= -1.0
+    return normals, triangles
+
+
+def _solid(name: str, size, centre) -> list[str]:
+    normals, triangles = _box(size, centre)
+    lines = [f"solid {name}"]
+    for n, tri in zip(normals, triangles, strict=True):
+        lines += [f"  facet normal {n[0]:.6e} {n[1]:.6e} {n[2]:.6e}", "    outer loop"]
+        lines += [f"      vertex {p[0]:.9e} {p[1]:.9e} {p[2]:.9e}" for p in tri]
+        lines += ["    endloop", "  endfacet"]
+    return [*lines, f"endsolid {name}"]
+
+
+def _reference_surface(path: Path, porous: bool) -> Path:
+    """A 0.6 m bar (kind ``frame``) with a 0.2 m cube (kind ``cuboid``) below it; with ``porous``, a
+    perforated plate ahead of them (a porous zone of the frame region)."""
+    lines = _solid("frame", (0.6, 0.04, 0.04), (0.0, 0.0, 0.0))
+    lines += _solid("cuboid", (0.2, 0.2, 0.2), (0.0, 0.0, 0.2))
+    if porous:
+        lines += _solid(_POROUS_SOLID, (0.01, 0.3, 0.2), (0.35, 0.0, 0.1))
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return path
+
+
+def _write_reference_cases(root: Path) -> None:
+    from ._cfd_adapter import case_spec
+    from ._rotation import write_rotating_case
+
+    walls = _reference_surface(root / "walls.stl", porous=False)
+    plates = _reference_surface(root / "plates.stl", porous=True)
+    template = RunSpec(
+        (1.0, 0.0, 0.0), Fluid.fresh(15.0), reference_point_m=(0.0, 0.0, 0.05), member_cells=1.5
+    )
+    towed = CampaignRun("straight", "+x", (1.0, 0.0, 0.0, 0.0, 0.0, 0.0))
+    rotation = CampaignRun("rotation", "r", (0.0, 0.0, 0.0, 0.0, 0.0, 0.5))
+    arm = CampaignRun("arm", "u r", (1.0, 0.0, 0.0, 0.0, 0.0, 0.3))
+    write_body_case(root / "towed", case_spec(template, towed), walls)
+    write_rotating_case(root / "rotation", template, rotation, walls)
+    write_rotating_case(root / "arm", template, arm, walls)
+    write_body_case(root / "towed-porous", case_spec(template, towed), plates)
+    write_rotating_case(root / "rotation-porous", template, rotation, plates)
+
+
+def _hash_cases(root: Path) -> str:
+    digest = hashlib.sha256()
+    placeholders = [(str(root.resolve()), "<case>"), (str(root), "<case>")]
+    placeholders.append((sys.executable, "<python>"))
+    # every file of every case but its record; the input surfaces (in ``root``) are not the
+    # writer's output
+    files = sorted(p for p in root.rglob("*") if p.is_file() and p.parent != root)
+    for path in files:
+        if path.name == _CASE_RECORD:
+            continue
+        text = path.read_bytes()
+        for value, placeholder in placeholders:
+            text = text.replace(value.encode(), placeholder.encode())
+        digest.update(path.relative_to(root).as_posix().encode() + b"\0")
+        digest.update(text + b"\0")
+    return digest.hexdigest()[:FINGERPRINT_LENGTH]
+
+
+@functools.cache
+def case_writer_fingerprint() -> str:
+    """SHA-256 (first :data:`FINGERPRINT_LENGTH` hex digits) of the reference cases written
+    by this code (module docstring); the same code gives the same value on any machine and in
+    any directory. Computed once a process (~0.2 s)."""
+    with tempfile.TemporaryDirectory(prefix="rovhydro-fingerprint-") as tmp:
+        root = Path(tmp)
+        _write_reference_cases(root)
+        return _hash_cases(root)
+
+
+def code_fingerprint() -> dict[str, str]:
+    """The code part of a run's identity: ``case_writer`` (:func:`case_writer_fingerprint`)
+    and ``runner`` (:func:`rovhydro.cfd.runner_fingerprint`)."""
+    from rovhydro.cfd import runner_fingerprint
+
+    return {"case_writer": case_writer_fingerprint(), "runner": runner_fingerprint()}
