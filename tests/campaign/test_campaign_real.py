@@ -48,6 +48,8 @@ def test_status_json_and_forcetable_export_of_a_real_campaign(reference_campaign
     assert len(entries) == 3
     for e in entries:
         assert e["status"] == "not-converged" and e["finished_at"].endswith("Z")
+        # the campaign process and this one fingerprint the same code the same way
+        assert e["this_code"] is True
         assert all(isinstance(e[f], float) and isinstance(e[f"{f}_std"], float) for f in FORCES)
     table = _export(reference_campaign, tmp_path / "forces.csv")
     assert set(table.source) == {"cfd"} and len(table) == 3

@@ -142,10 +142,18 @@ EXPORT_NOTE = (
 
 
 def campaign_status(directory: str | Path, json_out: str | Path | None = None) -> list[dict]:
-    """The status entry of every run of a campaign (forces ``None`` unless finished); with
-    ``json_out``, also written there as JSON, atomically."""
+    """The status entry of every run of a campaign (forces ``None`` unless finished), with
+    ``this_code``: whether this code computed it (its identity's code fingerprint is
+    :func:`rovhydro.campaign.code_fingerprint`; a run of an older code is computed again by
+    ``campaign run``); with ``json_out``, also written there as JSON, atomically."""
+    from ._fingerprint import code_fingerprint
+
+    code = code_fingerprint()
     with ResultStore(Path(directory) / STORE_NAME, create=False) as store:
-        entries = [r.status_entry() for r in store.records()]
+        entries = [
+            r.status_entry() | {"this_code": r.identity.get("code") == code}
+            for r in store.records()
+        ]
     if json_out is not None:
         Path(json_out).parent.mkdir(parents=True, exist_ok=True)
         write_atomic(json_out, json.dumps(entries, indent=2) + "\n")
