@@ -23,12 +23,22 @@ def test_the_case_writer_fingerprint_is_the_same_in_any_directory(tmp_path):
     (tmp_path / "deeper").mkdir()
     first, second = _written(tmp_path / "a"), _written(tmp_path / "deeper" / "b")
     assert first == second == case_writer_fingerprint()
-    # the reference cases are the campaign's kinds of case: towed, MRF rotation and arm, a
-    # porous plate towed and in an SRF rotation
+    # the reference cases are the campaign's kinds of case: towed, oblique and arm runs on
+    # their shared meshes, an MRF rotation, a porous plate towed and in an SRF rotation
     cases = {p.name for p in (tmp_path / "a").iterdir() if p.is_dir()}
-    assert cases == {"towed", "rotation", "arm", "towed-porous", "rotation-porous"}
-    assert (tmp_path / "a" / "arm" / "constant" / "MRFProperties").is_file()
-    assert (tmp_path / "a" / "rotation-porous" / "constant" / "SRFProperties").is_file()
+    assert cases == {
+        "towed", "oblique-a", "oblique-b", "rotation", "arm-a", "arm-b", "towed-porous",
+        "rotation-porous",
+    }  # fmt: skip
+    assert (tmp_path / "a" / "arm-a" / "case" / "constant" / "MRFProperties").is_file()
+    srf = tmp_path / "a" / "rotation-porous" / "case" / "constant" / "SRFProperties"
+    assert srf.is_file()
+    # the two oblique runs share one mesh: the same meshing dictionary
+    snappy = [
+        (tmp_path / "a" / name / "case" / "system" / "snappyHexMeshDict").read_text()
+        for name in ("oblique-a", "oblique-b", "towed")
+    ]
+    assert snappy[0] == snappy[1] != snappy[2]
     # the interpreter and the directory are placeholders: no case text names them
     assert len(case_writer_fingerprint()) == fp.FINGERPRINT_LENGTH
 
@@ -36,12 +46,12 @@ def test_the_case_writer_fingerprint_is_the_same_in_any_directory(tmp_path):
 def test_the_case_writer_fingerprint_follows_what_is_written(tmp_path, monkeypatch):
     base = _written(tmp_path / "base")
     # one changed line in one dictionary changes it
-    schemes = tmp_path / "base" / "towed" / "system" / "fvSchemes"
+    schemes = tmp_path / "base" / "towed" / "case" / "system" / "fvSchemes"
     schemes.write_text(schemes.read_text() + "// changed\n")
     assert fp._hash_cases(tmp_path / "base") != base
     # the case record (the spec restated, with paths) does not
     other = _written(tmp_path / "record")
-    record = tmp_path / "record" / "towed" / "rovhydro-case.json"
+    record = tmp_path / "record" / "towed" / "case" / "rovhydro-case.json"
     record.write_text(record.read_text() + " ")
     assert fp._hash_cases(tmp_path / "record") == other
     # a writer that writes otherwise (the force breakdown sampled four times a window, not

@@ -83,6 +83,33 @@ def run_message(message: str, record: dict | None) -> str:
     return "; ".join(m for m in (message, note) if m)
 
 
+def write_task_case(task: RunTask) -> dict:
+    """Write the case of ``task`` in ``task.case_dir``; returns its case record.
+
+    A towed run is a body case (:func:`rovhydro.cfd.write_body_case`, on its group's shared
+    mesh when ``task.shared_directions``); a rotating run is an MRF or SRF case
+    (:func:`rovhydro.campaign._rotation.write_rotating_case`). The one writer of a campaign
+    run: :func:`run_task` and the code fingerprint of the run ids
+    (``rovhydro.campaign._fingerprint``) both call it."""
+    if task.run.rotates:
+        from ._rotation import write_rotating_case
+
+        return write_rotating_case(
+            task.case_dir,
+            task.template,
+            task.run,
+            task.stl_path,
+            shared_streams=task.shared_directions,
+        )
+    shared = None if not task.shared_directions else np.array(task.shared_directions)
+    return write_body_case(
+        task.case_dir,
+        case_spec(task.template, task.run),
+        task.stl_path,
+        shared_directions=shared,
+    )
+
+
 def run_task(task: RunTask) -> dict:
     """Generate, mesh and run the case of ``task`` in ``task.case_dir``; a plain result.
 
@@ -93,21 +120,9 @@ def run_task(task: RunTask) -> dict:
     case = task.case_dir
     solver = task.template.solver
     try:
+        record = write_task_case(task)
         if task.run.rotates:
-            from ._rotation import write_rotating_case
-
-            record = write_rotating_case(
-                case, task.template, task.run, task.stl_path, shared_streams=task.shared_directions
-            )
             solver = record["spec"]["solver"]
-        else:
-            shared = None if not task.shared_directions else np.array(task.shared_directions)
-            write_body_case(
-                case,
-                case_spec(task.template, task.run),
-                task.stl_path,
-                shared_directions=shared,
-            )
         result = run_case(
             case,
             n_procs=task.template.n_procs,

@@ -4,11 +4,12 @@ code that would compute it again is the code that computed it.
 Two parts, both hashed into every run id (:func:`rovhydro.campaign.identity_record`):
 
 - :func:`case_writer_fingerprint`: what rovhydro writes for OpenFOAM. Reference cases — a towed
-  run, a pure rotation (MRF) and a rotating arm of a two-kind surface, and a towed run and a
-  pure rotation (SRF) of a surface with a porous perforated plate — are written in a temporary
-  directory by the calls :func:`rovhydro.campaign.run_task` makes, and every file they hold
-  (dictionaries, fields, the surface, helper scripts) is hashed, with the temporary directory and
-  the Python interpreter replaced by placeholders. A change to a dictionary, a default, a
+  run, two oblique runs on their shared mesh, a pure rotation (MRF) and two rotating-arm runs
+  on their shared mesh of a two-kind surface, and a towed run and a pure rotation (SRF) of a
+  surface with a porous perforated plate — are written in a temporary directory by the
+  campaign's one case writer (``write_task_case``, which ``run_task`` calls), and every file
+  they hold (dictionaries, fields, the surface, helper scripts) is hashed, with the temporary
+  directory and the Python interpreter replaced by placeholders. A change to a dictionary, a default, a
   mesh plan or a boundary condition changes it; a refactor that writes the same files does not.
 - :func:`rovhydro.cfd.runner_fingerprint`: what ``run_case`` does with a case once written (the
   audit's automatic refinement, the layer fallback, the retries, the force statistics), as the
@@ -29,10 +30,8 @@ from pathlib import Path
 
 import numpy as np
 
-from rovhydro.cfd import RunSpec, write_body_case
+from rovhydro.cfd import RunSpec
 from rovhydro.spec import Fluid
-
-from ._matrix import CampaignRun
 
 FINGERPRINT_LENGTH = 16  # hex digits of the SHA-256 kept
 _CASE_RECORD = "rovhydro-case.json"  # the case record restates the spec and paths: not hashed
@@ -78,23 +77,53 @@ def _reference_surface(path: Path, porous: bool) -> Path:
     return path
 
 
-def _write_reference_cases(root: Path) -> None:
-    from ._cfd_adapter import case_spec
-    from ._rotation import write_rotating_case
+def _reference_tasks(root: Path) -> list:
+    """The reference runs as the campaign's tasks, named by their case folder: on the two-kind
+    surface a towed run, two oblique runs on their plane's shared mesh, a pure rotation (MRF)
+    and two arm runs on their shared mesh; on the surface with a porous plate a towed run and
+    a pure rotation (SRF)."""
+    from rovhydro.geometry import read_stl
+
+    from ._cfd_adapter import RunTask
+    from ._matrix import (
+        oblique_horizontal_matrix,
+        rotating_arm_matrix,
+        rotation_matrix,
+        shared_mesh_groups,
+        straight_line_matrix,
+    )
+    from ._rotation import arm_mesh_groups
 
     walls = _reference_surface(root / "walls.stl", porous=False)
     plates = _reference_surface(root / "plates.stl", porous=True)
     template = RunSpec(
         (1.0, 0.0, 0.0), Fluid.fresh(15.0), reference_point_m=(0.0, 0.0, 0.05), member_cells=1.5
     )
-    towed = CampaignRun("straight", "+x", (1.0, 0.0, 0.0, 0.0, 0.0, 0.0))
-    rotation = CampaignRun("rotation", "r", (0.0, 0.0, 0.0, 0.0, 0.0, 0.5))
-    arm = CampaignRun("arm", "u r", (1.0, 0.0, 0.0, 0.0, 0.0, 0.3))
-    write_body_case(root / "towed", case_spec(template, towed), walls)
-    write_rotating_case(root / "rotation", template, rotation, walls)
-    write_rotating_case(root / "arm", template, arm, walls)
-    write_body_case(root / "towed-porous", case_spec(template, towed), plates)
-    write_rotating_case(root / "rotation-porous", template, rotation, plates)
+    towed = straight_line_matrix([1.0], ["+x"])
+    oblique = oblique_horizontal_matrix([1.0], [-30.0, 30.0])
+    rotation = rotation_matrix([30.0], ["z"])
+    arm = rotating_arm_matrix([1.0], [15.0, 30.0])
+    runs = towed + oblique + rotation + arm
+    vertices = read_stl(walls).vertices  # as the campaign's plan reads them
+    shared = shared_mesh_groups(runs, range(len(runs)))
+    shared |= arm_mesh_groups(runs, range(len(runs)), template.reference_point_m, vertices)
+    names = ["towed", "oblique-a", "oblique-b", "rotation", "arm-a", "arm-b"]
+    tasks = [
+        RunTask("", run, template, str(walls), str(root / name), shared_directions=shared.get(i))
+        for i, (name, run) in enumerate(zip(names, runs, strict=True))
+    ]
+    tasks += [
+        RunTask("", run, template, str(plates), str(root / name))
+        for name, run in (("towed-porous", towed[0]), ("rotation-porous", rotation[0]))
+    ]
+    return tasks
+
+
+def _write_reference_cases(root: Path) -> None:
+    from ._cfd_adapter import write_task_case
+
+    for task in _reference_tasks(root):
+        write_task_case(task)
 
 
 def _hash_cases(root: Path) -> str:
