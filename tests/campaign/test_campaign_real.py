@@ -210,3 +210,38 @@ def test_oblique_runs_of_a_plane_mesh_once_and_resume_without_rerunning(cube_stl
     assert 0 < y[0] < y[1] < y[2], y
     again = run_campaign(plan, LocalExecutor(2, cores=2))
     assert again.skipped == 3 and again.done == 3
+
+
+def test_a_campaign_resumed_under_new_code_computes_again_and_exports_each_run_once(
+    reference_campaign, cube_stl, tmp_path, monkeypatch
+):
+    """The reference campaign's folder resumed by a code whose case writer writes otherwise
+    (its fingerprint changed): the +x run is computed again rather than taken from the store,
+    forces.csv holds it once (the new one; the old one named superseded), and the +y, +z runs
+    only the old code computed are exported with a note saying so."""
+    import shutil
+
+    from rovhydro.campaign import _fingerprint
+
+    folder = tmp_path / "campaign"
+    shutil.copytree(reference_campaign, folder)
+    monkeypatch.setattr(_fingerprint, "case_writer_fingerprint", lambda: "f" * 16)
+    command = campaign_command(folder, cube_stl, "+x")[3:]  # the CLI's arguments
+    result = CliRunner().invoke(app, command)
+    assert result.exit_code == 0, result.output
+    assert "done 1, failed 0" in result.output and "(0 already in the store)" in result.output
+    status = tmp_path / "status.json"
+    done = CliRunner().invoke(app, ["campaign", "status", str(folder), "--json", str(status)])
+    assert done.exit_code == 0, done.output
+    entries = json.loads(status.read_text())
+    assert sorted(e["this_code"] for e in entries) == [False, False, False, True]
+    table = _export(folder, tmp_path / "forces.csv")
+    assert len(table) == 3  # +x once, +y, +z
+    new_x = next(e["id"] for e in entries if e["this_code"])
+    assert new_x in table.run_id
+    notes = " ".join(table.notes)
+    assert "superseded by the run of this code" in notes and "campaign run" in notes
+    # the same case run again gives the same forces (the code fingerprint moved, not the case)
+    old = _export(reference_campaign, tmp_path / "old.csv")
+    row = list(table.run_id).index(new_x)
+    np.testing.assert_allclose(table.forces[row], old.pure_axis("u").forces[0], rtol=1e-9)

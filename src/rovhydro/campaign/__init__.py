@@ -11,7 +11,13 @@ the Slurm executor), trimesh.
 from ._cfd_adapter import RunTask, run_task
 from ._driver import CampaignPlan, CampaignProgress, PlannedRun, plan_campaign, run_campaign
 from ._executors import DaskExecutor, LocalExecutor, RunEvent
-from ._export import campaign_status, export_campaign, grid_study_solutions, records_force_table
+from ._export import (
+    campaign_status,
+    current_code_records,
+    export_campaign,
+    grid_study_solutions,
+    records_force_table,
+)
 from ._fingerprint import code_fingerprint
 from ._grammar import executor_from_flags, parse_executor
 from ._identity import identity_record, openfoam_version, run_id
@@ -75,6 +81,7 @@ __all__ = [
     "parse_numbers",
     "plan_campaign",
     "records_force_table",
+    "current_code_records",
     "requested_matrix",
     "arm_matrix_prime",
     "rotating_arm_matrix",

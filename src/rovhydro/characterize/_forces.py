@@ -150,7 +150,12 @@ def write_cfd_forces(
     receives its ``CampaignProgress`` after every event; ``retry_failed``: the stored runs
     that failed (any failure status) are run again, as ``campaign run --retry-failed``.
     """
-    from rovhydro.campaign import openfoam_version, records_force_table, run_session
+    from rovhydro.campaign import (
+        current_code_records,
+        openfoam_version,
+        records_force_table,
+        run_session,
+    )
 
     template = cfd_template(vehicle, fid, executor.n_procs)
     session = run_session(
@@ -166,6 +171,12 @@ def write_cfd_forces(
     plan, final = session.plan, session.counts
     with session.store() as store:
         every = store.records([p.id for p in plan.runs])
+        # the runs an earlier code computed that this plan's runs replace: named, not used
+        superseded = [
+            note
+            for note in current_code_records(store.records())[1]
+            if note.startswith("not exported")
+        ]
         # the load of each kind of part of the computed runs at the fidelity's level
         parts_of = {
             r.id: parts
@@ -190,6 +201,7 @@ def write_cfd_forces(
         "rovhydro characterize: OpenFOAM campaign "
         "(DIR/campaign); forces about the body origin, body frame; the "
         "ideal-fluid load −C_A(ν)ν is included",
+        superseded,
     )
     table = corrected_if_asked(fid, table, records, parts_of, vehicle.geometry)
     outputs = _write_forces(table, out_dir)
