@@ -230,6 +230,8 @@ def test_a_campaign_resumed_under_new_code_computes_again_and_exports_each_run_o
     result = CliRunner().invoke(app, command)
     assert result.exit_code == 0, result.output
     assert "done 1, failed 0" in result.output and "(0 already in the store)" in result.output
+    # and says why: the stored +x was another code's
+    assert "1 stored run(s) were computed by another code" in result.output
     status = tmp_path / "status.json"
     done = CliRunner().invoke(app, ["campaign", "status", str(folder), "--json", str(status)])
     assert done.exit_code == 0, done.output

@@ -57,6 +57,33 @@ def current_code_records(records: Sequence[RunRecord]) -> tuple[list[RunRecord],
     return kept, notes
 
 
+def superseded_records(records: Sequence[RunRecord], identities: Sequence[dict]) -> list:
+    """The ``records`` another code computed of the runs whose identities are ``identities``
+    (a plan's): the same run (identity without its code) under a different code fingerprint;
+    a plan of this code computes them again."""
+    from ._fingerprint import code_fingerprint
+
+    code = code_fingerprint()
+    same = {_same_run(i) for i in identities}
+    return [r for r in records if r.identity.get("code") != code and _same_run(r.identity) in same]
+
+
+def superseded_line(plan) -> str | None:
+    """``campaign run``'s line naming the stored runs of an earlier code that the plan computes
+    again (None when there are none, or no store yet)."""
+    if not plan.store_path.is_file():
+        return None
+    with ResultStore(plan.store_path, create=False) as store:
+        old = superseded_records(store.records(), [p.identity for p in plan.runs])
+    if not old:
+        return None
+    return (
+        f"{len(old)} stored run(s) were computed by another code ({_code_label(old[0].identity)}; "
+        "this code writes or runs the case otherwise): computed again, the old results kept "
+        "in the store and left out of `campaign export`"
+    )
+
+
 def _code_label(identity: dict) -> str:
     code = identity.get("code")
     if not code:

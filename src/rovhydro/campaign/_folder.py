@@ -13,6 +13,13 @@ from ._session import plan_session, run_session
 from ._settings import CampaignSettings
 
 
+def _superseded(plan) -> list[str]:
+    from ._export import superseded_line
+
+    line = superseded_line(plan)
+    return [] if line is None else [line]
+
+
 def run_campaign_folder(
     out: Path,
     vehicle_toml: Path,
@@ -50,7 +57,7 @@ def run_campaign_folder(
             runs,
             template,
             executor,
-            on_plan=lambda plan: say(planned_line(plan, out)),
+            on_plan=lambda plan: say(planned_line(plan, out), *_superseded(plan)),
             **session,
         ).counts
     except OpenFoamNotFoundError as err:
