@@ -111,6 +111,11 @@ def test_a_folder_resumed_under_new_code_exports_each_run_once():
     assert [r.id for r in kept] == [new_x.id, old_minus.id]
     assert any(old_x.id in n and "superseded" in n for n in notes)
     assert any(old_minus.id in n and "0" * 16 in n and "campaign run" in n for n in notes)
+    # characterize's report names the superseded run alone (superseded_notes)
+    from rovhydro.campaign import superseded_notes
+
+    (only,) = superseded_notes([old_x, new_x, old_minus])
+    assert only.startswith(f"not exported: {old_x.id}") and only in notes
     table = records_force_table(kept, EXPORT_NOTE, notes)
     assert sorted(table.forces[:, 0]) == [-12.0, 11.0]
     assert set(notes) <= set(table.notes)

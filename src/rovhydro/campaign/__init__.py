@@ -13,10 +13,10 @@ from ._driver import CampaignPlan, CampaignProgress, PlannedRun, plan_campaign, 
 from ._executors import DaskExecutor, LocalExecutor, RunEvent
 from ._export import (
     campaign_status,
-    current_code_records,
     export_campaign,
     grid_study_solutions,
     records_force_table,
+    superseded_notes,
 )
 from ._fingerprint import code_fingerprint
 from ._grammar import executor_from_flags, parse_executor
@@ -81,7 +81,7 @@ __all__ = [
     "parse_numbers",
     "plan_campaign",
     "records_force_table",
-    "current_code_records",
+    "superseded_notes",
     "requested_matrix",
     "arm_matrix_prime",
     "rotating_arm_matrix",

@@ -63,6 +63,25 @@ def planned_line(plan: Any, out: Path) -> str:
     return f"{len(plan.runs)} runs ({mirrored} by port/starboard mirroring{symmetric}) → {out}"
 
 
+def superseded_lines(plan: Any) -> list[str]:
+    """``campaign run``'s line naming the stored runs of another code that the plan computes
+    again ([] when there are none, or no store yet)."""
+    from ._export import code_label, superseded_records
+    from ._store import ResultStore
+
+    if not plan.store_path.is_file():
+        return []
+    with ResultStore(plan.store_path, create=False) as store:
+        old = superseded_records(store.records(), [p.identity for p in plan.runs])
+    if not old:
+        return []
+    return [
+        f"{len(old)} stored run(s) were computed by another code ({code_label(old[0].identity)}; "
+        "this code writes or runs the case otherwise): computed again, the old results kept "
+        "in the store and left out of `campaign export`"
+    ]
+
+
 def dry_run_lines(plan: Any, executor: Any) -> list:
     """``campaign run --dry-run``: the plan's cost on ``executor`` (its computed runs)."""
     runs = [p.run for p in plan.runs]

@@ -27,64 +27,63 @@ def _same_run(identity: dict) -> str:
     return json.dumps({k: v for k, v in identity.items() if k not in _CODE_KEYS}, sort_keys=True)
 
 
+def _this_code(record: RunRecord) -> bool:
+    from ._fingerprint import code_fingerprint
+
+    return record.identity.get("code") == code_fingerprint()
+
+
+def superseded_records(records: Sequence[RunRecord], identities: Sequence[dict]) -> list:
+    """The ``records`` another code computed of the runs whose identities are ``identities``:
+    the same run (identity without its code) under a different code fingerprint; a plan of
+    this code computes them again."""
+    same = {_same_run(i) for i in identities}
+    return [r for r in records if not _this_code(r) and _same_run(r.identity) in same]
+
+
+def _superseded_by_this_code(records: Sequence[RunRecord]) -> list[RunRecord]:
+    return superseded_records(records, [r.identity for r in records if _this_code(r)])
+
+
+def _superseded_note(record: RunRecord) -> str:
+    return (
+        f"not exported: {record.id} {record.label}: computed by other code "
+        f"({code_label(record.identity)}), superseded by the run of this code"
+    )
+
+
+def superseded_notes(records: Sequence[RunRecord]) -> list[str]:
+    """The ForceTable note of each of ``records`` another code computed whose run this code
+    has computed too (a record of ``records``)."""
+    return [_superseded_note(r) for r in _superseded_by_this_code(records)]
+
+
 def current_code_records(records: Sequence[RunRecord]) -> tuple[list[RunRecord], list[str]]:
     """The records to export, and a note for each record computed by other code.
 
     A folder resumed after a change to the case writer or the runner holds the same run twice
     (its old id and the new one, :func:`rovhydro.campaign.code_fingerprint`): the run of this
-    code is kept and the other is named as superseded; a run only the other code computed is
-    kept, with a note that it is that code's (``campaign run`` computes it with this one)."""
+    code is kept and the other is named as superseded (:func:`superseded_notes`); a run only
+    the other code computed is kept, with a note that it is that code's (``campaign run``
+    computes it with this one)."""
     from ._fingerprint import code_fingerprint
 
-    code = code_fingerprint()
-    current = {_same_run(r.identity) for r in records if r.identity.get("code") == code}
-    kept, notes = [], []
-    for r in records:
-        if r.identity.get("code") == code:
-            kept.append(r)
-        elif _same_run(r.identity) in current:
-            notes.append(
-                f"not exported: {r.id} {r.label}: computed by other code "
-                f"({_code_label(r.identity)}), superseded by the run of this code"
-            )
-        else:
-            kept.append(r)
-            notes.append(
-                f"{r.id} {r.label}: computed by other code ({_code_label(r.identity)}) than "
-                f"this rovhydro's ({_code_label({'code': code})}); `rovhydro campaign run` "
-                "computes it with this code"
-            )
+    old = _superseded_by_this_code(records)
+    gone = {r.id for r in old}
+    kept = [r for r in records if r.id not in gone]
+    this = code_label({"code": code_fingerprint()})
+    notes = [_superseded_note(r) for r in old] + [
+        f"{r.id} {r.label}: computed by other code ({code_label(r.identity)}) than this "
+        f"rovhydro's ({this}); `rovhydro campaign run` computes it with this code"
+        for r in kept
+        if not _this_code(r)
+    ]
     return kept, notes
 
 
-def superseded_records(records: Sequence[RunRecord], identities: Sequence[dict]) -> list:
-    """The ``records`` another code computed of the runs whose identities are ``identities``
-    (a plan's): the same run (identity without its code) under a different code fingerprint;
-    a plan of this code computes them again."""
-    from ._fingerprint import code_fingerprint
-
-    code = code_fingerprint()
-    same = {_same_run(i) for i in identities}
-    return [r for r in records if r.identity.get("code") != code and _same_run(r.identity) in same]
-
-
-def superseded_line(plan) -> str | None:
-    """``campaign run``'s line naming the stored runs of an earlier code that the plan computes
-    again (None when there are none, or no store yet)."""
-    if not plan.store_path.is_file():
-        return None
-    with ResultStore(plan.store_path, create=False) as store:
-        old = superseded_records(store.records(), [p.identity for p in plan.runs])
-    if not old:
-        return None
-    return (
-        f"{len(old)} stored run(s) were computed by another code ({_code_label(old[0].identity)}; "
-        "this code writes or runs the case otherwise): computed again, the old results kept "
-        "in the store and left out of `campaign export`"
-    )
-
-
-def _code_label(identity: dict) -> str:
+def code_label(identity: dict) -> str:
+    """The code a run's identity names, for a message: its two fingerprints, or the package
+    version of a run stored before the fingerprint."""
     code = identity.get("code")
     if not code:
         return f"rovhydro {identity.get('rovhydro', '?')}, before the code fingerprint"
@@ -173,14 +172,8 @@ def campaign_status(directory: str | Path, json_out: str | Path | None = None) -
     ``this_code``: whether this code computed it (its identity's code fingerprint is
     :func:`rovhydro.campaign.code_fingerprint`; a run of an older code is computed again by
     ``campaign run``); with ``json_out``, also written there as JSON, atomically."""
-    from ._fingerprint import code_fingerprint
-
-    code = code_fingerprint()
     with ResultStore(Path(directory) / STORE_NAME, create=False) as store:
-        entries = [
-            r.status_entry() | {"this_code": r.identity.get("code") == code}
-            for r in store.records()
-        ]
+        entries = [r.status_entry() | {"this_code": _this_code(r)} for r in store.records()]
     if json_out is not None:
         Path(json_out).parent.mkdir(parents=True, exist_ok=True)
         write_atomic(json_out, json.dumps(entries, indent=2) + "\n")

@@ -28,8 +28,6 @@ import sys
 import tempfile
 from pathlib import Path
 
-import numpy as np
-
 from rovhydro.cfd import RunSpec
 from rovhydro.spec import Fluid
 
@@ -38,32 +36,14 @@ _CASE_RECORD = "rovhydro-case.json"  # the case record restates the spec and pat
 _POROUS_SOLID = "porous:frame:0:beta=0.4"  # rovhydro.cfd._porous solid name, β = 0.4
 
 
-def _box(size, centre) -> tuple[np.ndarray, np.ndarray]:
-    """The 12 triangles of an axis-aligned box (outward normals), as (normals, triangles)."""
-    half, c = np.asarray(size, float) / 2.0, np.asarray(centre, float)
-    corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
-    quads = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
-    points = c + corners * half
-    tris = []
-    for a, b, cc, d in quads:
-        tris += [(points[a], points[b], points[cc]), (points[a], points[cc], points[d])]
-    triangles = np.array(tris)
-    normals = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
-    normals /= np.linalg.norm(normals, axis=1)[:, None]
-    outward = np.einsum("ij,ij->i", normals, triangles.mean(axis=1) - c) > 0
-    triangles[~outward] = triangles[~outward][:, ::-1]
-    normals[~outward] *= -1.0
-    return normals, triangles
-
-
 def _solid(name: str, size, centre) -> list[str]:
-    normals, triangles = _box(size, centre)
-    lines = [f"solid {name}"]
-    for n, tri in zip(normals, triangles, strict=True):
-        lines += [f"  facet normal {n[0]:.6e} {n[1]:.6e} {n[2]:.6e}", "    outer loop"]
-        lines += [f"      vertex {p[0]:.9e} {p[1]:.9e} {p[2]:.9e}" for p in tri]
-        lines += ["    endloop", "  endfacet"]
-    return [*lines, f"endsolid {name}"]
+    """An axis-aligned box as one named ASCII STL solid (the case surface's own format)."""
+    import trimesh
+
+    from rovhydro.cfd._surface import _solid_lines
+
+    box = trimesh.creation.box(size, trimesh.transformations.translation_matrix(centre))
+    return _solid_lines(name, box.face_normals, box.triangles)
 
 
 def _reference_surface(path: Path, porous: bool) -> Path:

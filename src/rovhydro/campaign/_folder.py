@@ -7,17 +7,10 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from ._describe import counts_line, dry_run_lines, planned_line
+from ._describe import counts_line, dry_run_lines, planned_line, superseded_lines
 from ._lock import CampaignBusyError
 from ._session import plan_session, run_session
 from ._settings import CampaignSettings
-
-
-def _superseded(plan) -> list[str]:
-    from ._export import superseded_line
-
-    line = superseded_line(plan)
-    return [] if line is None else [line]
 
 
 def run_campaign_folder(
@@ -57,7 +50,7 @@ def run_campaign_folder(
             runs,
             template,
             executor,
-            on_plan=lambda plan: say(planned_line(plan, out), *_superseded(plan)),
+            on_plan=lambda plan: say(planned_line(plan, out), *superseded_lines(plan)),
             **session,
         ).counts
     except OpenFoamNotFoundError as err:

@@ -151,10 +151,10 @@ def write_cfd_forces(
     that failed (any failure status) are run again, as ``campaign run --retry-failed``.
     """
     from rovhydro.campaign import (
-        current_code_records,
         openfoam_version,
         records_force_table,
         run_session,
+        superseded_notes,
     )
 
     template = cfd_template(vehicle, fid, executor.n_procs)
@@ -171,12 +171,8 @@ def write_cfd_forces(
     plan, final = session.plan, session.counts
     with session.store() as store:
         every = store.records([p.id for p in plan.runs])
-        # the runs an earlier code computed that this plan's runs replace: named, not used
-        superseded = [
-            note
-            for note in current_code_records(store.records())[1]
-            if note.startswith("not exported")
-        ]
+        # the runs an earlier code computed that this code's runs replace: named, not used
+        superseded = superseded_notes(store.records())
         # the load of each kind of part of the computed runs at the fidelity's level
         parts_of = {
             r.id: parts
