@@ -38,3 +38,9 @@ def test_a_simulation_after_the_warm_up_compiles_no_new_signature():
     assert one.states[-1, 6] > 0.0  # surged forward under X = 100 N
     after = {name: len(getattr(eq, name).signatures) for name in KERNELS}
     assert after == before  # nothing the warm-up missed was compiled by the simulations
+
+
+def test_an_unknown_kernel_kind_names_the_kinds_there_are():
+    model = ManeuveringModel.from_vehicle(load_vehicle(EXAMPLE))
+    with pytest.raises(ValueError, match="serial, blocked"):
+        compile_kernels(model, ("gpu",))

@@ -27,6 +27,7 @@ __all__ = [
     "LANES",
     "PARALLEL_MIN",
     "CompiledModel",
+    "KERNEL_KINDS",
     "compile_kernels",
     "missing_features",
     "numba_threads",
@@ -186,24 +187,30 @@ class CompiledModel:
         return out.reshape((m,) + self.shape + (12,)), X.reshape(self.shape + (12,)), status
 
 
-def compile_kernels(model) -> list[str]:
+KERNEL_KINDS = ("serial", "blocked")  # one member; PARALLEL_MIN members on numba's threads
+
+
+def compile_kernels(model, kinds: tuple[str, ...] = KERNEL_KINDS) -> list[str]:
     """Compile every numba kernel rovhydro calls, for ``model``'s signatures, into numba's
     on-disk cache (``cache=True``), so later processes load them instead of compiling.
 
     The kernels are compiled per argument signature (~15–60 s each on one core); a process
     that finds them cached loads them in well under a second. Runs the real entry points of
-    :class:`CompiledModel` — the right-hand side and the RK4 records, one member (serial) and
-    :data:`PARALLEL_MIN` members (blocks of :data:`LANES` on numba's threads) — so the
-    signatures are those of a simulation. Returns the kernels run."""
+    :class:`CompiledModel` — the right-hand side and the RK4 records, one member (``serial``)
+    and :data:`PARALLEL_MIN` members (``blocked``: blocks of :data:`LANES` on numba's threads)
+    — so the signatures are those of a simulation. ``kinds``: which of the two (each may be
+    compiled in its own process: they share no signature). Returns the kernels run."""
+    unknown = set(kinds) - set(KERNEL_KINDS)
+    if unknown:
+        raise ValueError(f"kinds {sorted(unknown)}: give some of {', '.join(KERNEL_KINDS)}")
     run = []
-    for shape in ((), (PARALLEL_MIN,)):
-        compiled = CompiledModel.of(model, shape)
+    for kind in kinds:
+        compiled = CompiledModel.of(model, () if kind == "serial" else (PARALLEL_MIN,))
         x = np.zeros(compiled.shape + (12,))
         tau = np.zeros(compiled.shape + (6,))
         compiled.rhs(0.0, x, tau)
         compiled.run_records(x, tau, 0.01, 1, 2)
         compiled.step_in_place(compiled._flat(x, 12).copy(), compiled._flat(tau, 6), 0.01)
-        kind = "blocked" if compiled.blocked else "serial"
         run += [f"rhs ({kind})", f"rk4 ({kind})"]
     sincos_array(np.zeros(2))
     return run
