@@ -26,6 +26,16 @@ TABLE6 = ROOT / "examples" / "data" / "seed001_table6.csv"
 # were spread over both workers and made on each.)
 
 
+def pytest_collection_modifyitems(config, items) -> None:
+    """The files that run a real engine (a test marked ``slow``) first, the others after them,
+    each file's tests in their own order. pytest-xdist hands out whole files in this order
+    (scripts/test.sh: ``--dist loadfile --no-loadscope-reorder``; its default order, most tests
+    first, handed out the one-test real-engine files last, and one worker ran the reduced quick
+    alone for the last 110 s of a 1 163-s run, 2026-12-25): the short files fill the end."""
+    engine_files = {item.path for item in items if item.get_closest_marker("slow")}
+    items.sort(key=lambda item: item.path not in engine_files)  # stable: files stay whole
+
+
 @pytest.fixture(scope="session")
 def example_characterized(tmp_path_factory) -> tuple[subprocess.CompletedProcess, Path]:
     """``rovhydro characterize vehicle.toml --fidelity estimate --out out`` of the example (a
