@@ -32,7 +32,14 @@ from rovhydro.spec import FORCES
 
 from ._cfd_adapter import RunTask
 from ._executors import LocalExecutor, RunOne
-from ._identity import identity_record, openfoam_version, run_id, surface_hash, without_ranks
+from ._identity import (
+    identity_record,
+    openfoam_version,
+    ranks_of,
+    run_id,
+    surface_hash,
+    without_ranks,
+)
 from ._lock import acquire_driver_lock, release_driver_lock, wipe_run
 from ._matrix import CampaignRun, mirror_forces, mirror_pairs, shared_mesh_groups
 from ._store import STORE_NAME, ResultStore
@@ -367,8 +374,8 @@ def _reuse_other_ranks(store: ResultStore, stored: dict, runs: Sequence[PlannedR
     finished: dict[str, tuple[str, int | None]] = {}  # key → (run id, its ranks)
     for record in store.records():
         if record.has_forces and record.id not in stored:
-            ranks = record.identity.get("decomposition", {}).get("n_procs")
-            finished.setdefault(without_ranks(record.identity), (record.id, ranks))
+            key = without_ranks(record.identity)
+            finished.setdefault(key, (record.id, ranks_of(record.identity)))
     if not finished:
         return 0
     filled = []

@@ -126,6 +126,11 @@ def without_ranks(record: dict) -> str:
     return json.dumps(rest | {"settings": settings}, sort_keys=True, separators=(",", ":"))
 
 
+def ranks_of(record: dict) -> int | None:
+    """The MPI ranks an identity record's run was decomposed into (None: not recorded)."""
+    return record.get("decomposition", {}).get("n_procs")
+
+
 def run_id(record: dict) -> str:
     """The content hash (first :data:`ID_LENGTH` hex digits of SHA-256 of canonical JSON)."""
     text = json.dumps(record, sort_keys=True, separators=(",", ":"), allow_nan=False)
