@@ -211,6 +211,7 @@ def compile_kernels(model, kinds: tuple[str, ...] = KERNEL_KINDS) -> list[str]:
         compiled.rhs(0.0, x, tau)
         compiled.run_records(x, tau, 0.01, 1, 2)
         compiled.step_in_place(compiled._flat(x, 12).copy(), compiled._flat(tau, 6), 0.01)
-        run += [f"rhs ({kind})", f"rk4 ({kind})"]
+        label = "blocked" if compiled.blocked else "serial"  # what was compiled, as run
+        run += [f"rhs ({label})", f"rk4 ({label})"]
     sincos_array(np.zeros(2))
     return run
